@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(rotpatch VERSION 0.1.0 LANGUAGES CXX)
+
+# rotpatch: free-form surface approximation by rotational patches
+# (Liu, Xie, Lee, Wang, Pietroni, ACM TOG 2025), carried to fabrication output.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags")
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(PREPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RotpatchDependencies)
+include(RotpatchWarnings)
+
+option(ROTPATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ROTPATCH_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+# Modules, left to right: each links only the modules before it.
+add_subdirectory(geometry)
+add_subdirectory(examples)
+add_subdirectory(fabrication)
+add_subdirectory(exporters)
+add_subdirectory(cli)
+
+if(ROTPATCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROTPATCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,33 @@
+# rotpatch: the two commands of the README, plus bench.
+#   make demo   install missing Debian packages, build Release, run the main job on a built-in example
+#   make test   the same set-up, then every test (ctest --no-tests=error)
+#   make bench  the same set-up, then the benchmarks in bench/
+
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+ROTPATCH := $(BUILD_DIR)/cli/rotpatch
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@bash scripts/demo.sh $(ROTPATCH) out/demo
+
+test: build
+	@cd $(BUILD_DIR) && ctest --no-tests=error --output-on-failure -j $(JOBS)
+
+bench: build
+	@bash scripts/bench.sh $(BUILD_DIR)
+
+clean:
+	@rm -rf $(BUILD_DIR) out

@@ -1,0 +1,10 @@
+# The rotpatch executable: parse options, call the libraries, turn failures into exit codes.
+add_executable(rotpatch
+  main.cpp
+  cli_common.cpp
+  cmd_example.cpp
+  cmd_info.cpp
+)
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+rotpatch_warnings(rotpatch)

@@ -1,0 +1,14 @@
+#pragma once
+// Each subcommand registers itself on the application; its callback sets the exit code.
+
+#include <CLI/CLI.hpp>
+
+namespace rotpatch::cli {
+
+/// The exit code set by the subcommand that ran.
+int& exitCode();
+
+void registerExample(CLI::App& app);
+void registerInfo(CLI::App& app);
+
+}  // namespace rotpatch::cli

@@ -1,0 +1,158 @@
+#include "examples/generators/c1_sweep.h"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "geometry/status.h"
+
+namespace rotpatch::examples {
+
+C1Sweep makeC1Sweep(const ArcSplineSpec& spline, const Eigen::MatrixX2d& profile2d) {
+  ROTPATCH_ASSERT(!spline.pieces.empty(), "an arc spline needs at least one arc");
+  C1Sweep sweep;
+  sweep.closed = spline.closed;
+  Vec3 p(spline.start.x(), spline.start.y(), 0);
+  double heading = spline.heading;
+  const Vec3 z = Vec3::UnitZ();
+  Vec3 n0(-std::sin(heading), std::cos(heading), 0);
+  MatX3 ctrl(profile2d.rows(), 3);
+  for (int i = 0; i < profile2d.rows(); ++i)
+    ctrl.row(i) = (p + profile2d(i, 0) * n0 + profile2d(i, 1) * z).transpose();
+  for (const ArcPiece& a : spline.pieces) {
+    ROTPATCH_ASSERT(a.curvature != 0 && a.length > 0, "arcs need non-zero curvature and length");
+    Vec3 normal(-std::sin(heading), std::cos(heading), 0);
+    RotationalPatch patch;
+    patch.axisPoint = p + normal / a.curvature;
+    patch.axisDir = z;
+    patch.profile = CubicBSpline(ctrl);
+    patch.angle0 = 0;
+    patch.angle1 = a.curvature * a.length;
+    sweep.patches.push_back(patch);
+    sweep.arcLengths.push_back(a.length);
+    // Transport the spline point and the profile to the end of this arc.
+    Mat3 R;
+    Vec3 t;
+    patch.arcStep(1.0, R, t);
+    p = R * p + t;
+    for (int i = 0; i < ctrl.rows(); ++i) ctrl.row(i) = (R * ctrl.row(i).transpose() + t).transpose();
+    heading += a.curvature * a.length;
+  }
+  if (spline.closed) {
+    const Vec3 start(spline.start.x(), spline.start.y(), 0);
+    double turn = std::remainder(heading - spline.heading, 2 * M_PI);
+    ROTPATCH_ASSERT((p - start).norm() < 1e-9 * (1 + start.norm()) && std::abs(turn) < 1e-9,
+                    "closed arc spline does not close");
+  }
+  return sweep;
+}
+
+void C1Sweep::locate(double U, int& patch, double& u) const {
+  const double total = std::accumulate(arcLengths.begin(), arcLengths.end(), 0.0);
+  double s = std::clamp(U, 0.0, 1.0) * total;
+  const int n = static_cast<int>(patches.size());
+  for (int i = 0; i < n; ++i) {
+    if (s <= arcLengths[i] || i == n - 1) {
+      patch = i;
+      u = std::clamp(s / arcLengths[i], 0.0, 1.0);
+      return;
+    }
+    s -= arcLengths[i];
+  }
+}
+
+double C1Sweep::seamParameter(int i) const {
+  const double total = std::accumulate(arcLengths.begin(), arcLengths.end(), 0.0);
+  return std::accumulate(arcLengths.begin(), arcLengths.begin() + i, 0.0) / total;
+}
+
+Vec3 C1Sweep::point(double U, double v) const {
+  int i;
+  double u;
+  locate(U, i, u);
+  return patches[i].point(u, v);
+}
+
+PolygonSoup C1Sweep::sample(int triangles, unsigned seed, std::vector<int>* facePatch) const {
+  const double total = std::accumulate(arcLengths.begin(), arcLengths.end(), 0.0);
+  const double profileLength = patches.front().profile.length();
+  // 2 nu nv = triangles with cells about square.
+  double aspect = total / profileLength;
+  int nv = std::max(2, static_cast<int>(std::lround(std::sqrt(triangles / (2.0 * aspect)))));
+  int nu = std::max(3, static_cast<int>(std::lround(aspect * nv)));
+  GridOptions g;
+  g.nu = nu;
+  g.nv = nv;
+  g.seed = seed;
+  g.periodicU = closed;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> uv;
+  PolygonSoup soup = sampleSurface([this](double U, double v) { return point(U, v); }, g, uv);
+  if (facePatch) {
+    facePatch->clear();
+    for (const auto& f : soup.faces) {
+      // Centroid in parameter space, unwrapping the periodic seam.
+      double U = 0, v = 0;
+      double u0 = uv(f[0], 0);
+      for (int k : f) {
+        double uk = uv(k, 0);
+        if (closed && uk - u0 > 0.5) uk -= 1;
+        if (closed && u0 - uk > 0.5) uk += 1;
+        U += uk / f.size();
+        v += uv(k, 1) / f.size();
+      }
+      U = U - std::floor(U);
+      int i;
+      double u;
+      locate(U, i, u);
+      facePatch->push_back(i);
+    }
+  }
+  return soup;
+}
+
+std::vector<std::vector<Vec3>> C1Sweep::seams(int samples) const {
+  std::vector<std::vector<Vec3>> out;
+  for (size_t i = closed ? 0 : 1; i < patches.size(); ++i) {
+    std::vector<Vec3> curve;
+    for (int k = 0; k <= samples; ++k) curve.push_back(patches[i].point(0, static_cast<double>(k) / samples));
+    out.push_back(std::move(curve));
+  }
+  return out;
+}
+
+C1Sweep c1Canopy() {
+  ArcSplineSpec s;
+  s.start = Vec2(0, 0);
+  s.heading = 0;
+  s.pieces = {{1.0 / 8, 6.0}, {-1.0 / 6, 5.5}, {1.0 / 9, 6.0}};
+  Eigen::MatrixX2d prof(4, 2);
+  prof << -3.2, 0.0,  //
+      -2.0, 3.4,      //
+      2.2, 3.6,       //
+      3.3, 0.3;
+  return makeC1Sweep(s, prof);
+}
+
+C1Sweep c1Ring() {
+  // Four-centre oval: small arcs (radius r) about (+-c, 0), large arcs about (0, -+d).
+  const double c = 3.0, d = 4.0, r = 5.0;
+  const double R = r + std::hypot(c, d);
+  const double phi = std::atan2(d, c);
+  ArcSplineSpec s;
+  s.start = Vec2(c + r * std::cos(-phi), r * std::sin(-phi));
+  s.heading = M_PI / 2 - phi;
+  s.pieces = {{1 / r, 2 * phi * r}, {1 / R, (M_PI - 2 * phi) * R}, {1 / r, 2 * phi * r},
+              {1 / R, (M_PI - 2 * phi) * R}};
+  s.closed = true;
+  // A wall leaning outwards with a bulge: column 0 along the left normal (towards the centres),
+  // so negative values lean outwards.
+  Eigen::MatrixX2d prof(5, 2);
+  prof << 0.0, 0.0,  //
+      -0.6, 1.5,     //
+      -0.4, 3.0,     //
+      -1.4, 4.5,     //
+      -2.2, 6.0;
+  return makeC1Sweep(s, prof);
+}
+
+}  // namespace rotpatch::examples

@@ -1,0 +1,59 @@
+#pragma once
+// The C1 family of paper Section 4.2: a profile swept along a planar arc spline (tangent
+// circular arcs). Each arc gives one exact rotational patch; neighbouring patches meet with no
+// gap and a common tangent plane, so the assembly needs no transition region.
+
+#include <vector>
+
+#include "examples/generators/sampling.h"
+#include "geometry/rotational_patch.h"
+
+namespace rotpatch::examples {
+
+/// One arc of the spline: signed curvature (positive turns left) and length.
+struct ArcPiece {
+  double curvature;  ///< 1 / radius, non-zero
+  double length;
+};
+
+/// A planar arc spline in the xy-plane, tangent-continuous by construction.
+struct ArcSplineSpec {
+  Vec2 start = Vec2::Zero();
+  double heading = 0.0;  ///< direction of the first tangent, radians from +x
+  std::vector<ArcPiece> pieces;
+  bool closed = false;   ///< the last arc ends where the first starts (checked)
+};
+
+/// The swept surface: patch i is the sweep along arc i, u along the arc (its angle signed by the
+/// curvature, about +z), v along the profile. Patch i's u = 1 curve is patch i + 1's u = 0 curve.
+struct C1Sweep {
+  std::vector<RotationalPatch> patches;
+  std::vector<double> arcLengths;  ///< length of each arc at the spline (the profile's origin)
+  bool closed = false;
+
+  /// The whole surface over U in [0, 1] (by arc length along the spline) and v in [0, 1].
+  Vec3 point(double U, double v) const;
+  /// Which patch and which local u a global U falls in.
+  void locate(double U, int& patch, double& u) const;
+  /// Global U of the start of patch i (U of the seam between patch i - 1 and i).
+  double seamParameter(int i) const;
+  /// An irregular triangle mesh of about `triangles` faces, vertices exactly on the surface
+  /// (jittered grid; periodic in U when closed). facePatch, if given, receives the patch that
+  /// contains each face's centroid parameter.
+  PolygonSoup sample(int triangles, unsigned seed, std::vector<int>* facePatch = nullptr) const;
+  /// The interior seams (curves u = 0 of patches 1..n-1, and of patch 0 when closed), each
+  /// sampled at `samples` + 1 points.
+  std::vector<std::vector<Vec3>> seams(int samples = 32) const;
+};
+
+/// Sweeps a planar profile along the arc spline. The profile's control points are given in the
+/// normal plane at the spline's start: column 0 along the left normal, column 1 along +z (#m x 2).
+C1Sweep makeC1Sweep(const ArcSplineSpec& spline, const Eigen::MatrixX2d& profile2d);
+
+/// An open canopy over an S-shaped spline of three arcs (radii 8, 6 and 9) with an arched
+/// profile about 6.5 wide and 3 high.
+C1Sweep c1Canopy();
+/// A closed ring wall over a four-centre oval (four arcs); cylinder topology.
+C1Sweep c1Ring();
+
+}  // namespace rotpatch::examples

@@ -1,0 +1,1 @@
+# rotpatch::exporters — STEP, DXF, schedules, pictures.

@@ -1,0 +1,1 @@
+# rotpatch::fabrication — parts, congruence classes, space frames, panel surfaces.

@@ -1,0 +1,31 @@
+# GoogleTest suites, one executable per module (ctest --no-tests=error).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where ../shared is (meshes and the paper); tests that need it skip when it is absent.
+get_filename_component(ROTPATCH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_library(rotpatch_test_support INTERFACE)
+target_include_directories(rotpatch_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rotpatch_test_support INTERFACE
+  ROTPATCH_SHARED_DIR="${ROTPATCH_SHARED_DIR}"
+  ROTPATCH_CLI="$<TARGET_FILE:rotpatch>")
+target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+add_executable(geometry_tests
+  geometry/bspline_test.cpp
+  geometry/mesh_io_test.cpp
+  geometry/rotational_patch_test.cpp
+)
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
+  rotpatch_test_support)
+rotpatch_warnings(geometry_tests)
+gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(cli_tests
+  cli/input_rejection_test.cpp
+)
+target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support)
+add_dependencies(cli_tests rotpatch)
+rotpatch_warnings(cli_tests)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
