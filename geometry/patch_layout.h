@@ -1,0 +1,46 @@
+#pragma once
+// The quad patch layout: the output of segmentation (paper Section 3.3) and the input of the
+// global optimisation (Section 3.4).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "geometry/patch_fit.h"
+#include "geometry/rotational_patch.h"
+
+namespace rotpatch {
+
+/// One patch: a disk of faces of the layout mesh with four corners. Corners are listed
+/// counter-clockwise seen from the side the face normals point to; side k is the vertex chain of
+/// the layout mesh from corners[k] to corners[(k + 1) % 4], inclusive. With T-junctions a side
+/// may contain further layout vertices (the corners of neighbours) in its interior.
+struct LayoutPatch {
+  int id = 0;
+  std::vector<int> faces;                  ///< faces of PatchLayout::mesh
+  std::array<int, 4> corners{};            ///< vertices of PatchLayout::mesh
+  std::array<std::vector<int>, 4> sides;   ///< vertex chains corner to corner
+  double deltaB = 0.0;                     ///< of the best-fit patch (normalised units)
+  PatchFit fit;                            ///< best-fit rotational patch (normalised units)
+};
+
+/// A singularity of the cross-field: the face it lies in and its index in quarter turns
+/// (+1: valence 3, -1: valence 5).
+struct Singularity {
+  int face = -1;
+  int index = 0;
+  Vec3 position = Vec3::Zero();
+};
+
+/// The layout over the surface, in normalised units.
+struct PatchLayout {
+  TriMesh mesh;                  ///< the remeshed surface, split along the traced paths
+  std::vector<int> facePatch;    ///< per face of mesh: its patch id
+  std::vector<LayoutPatch> patches;
+  std::vector<Singularity> singularities;
+  double epsS = 0.0025;          ///< the threshold the layout was built for
+  bool converged = false;        ///< every patch has delta_b <= epsS
+  std::string message;           ///< how the construction ended, one line
+};
+
+}  // namespace rotpatch
