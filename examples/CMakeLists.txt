@@ -1,6 +1,7 @@
 # rotpatch::examples — generators of exact and free-form test surfaces (used by tests, the CLI's
 # built-in examples and the benchmarks).
 add_library(rotpatch_examples
+  generators/c1_assembly.cpp
   generators/c1_sweep.cpp
   generators/sampling.cpp
   generators/surfaces.cpp

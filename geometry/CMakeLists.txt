@@ -2,11 +2,18 @@
 add_library(rotpatch_geometry
   atomic_file.cpp
   bspline.cpp
+  global_optimization.cpp
   input_surface.cpp
+  laplacian_smoothing.cpp
   mesh_check.cpp
   mesh_io.cpp
+  patch_assembly.cpp
   polygon_soup.cpp
+  post_process.cpp
   rotational_patch.cpp
+  seam_snapping.cpp
+  tessellation.cpp
+  triangle_distance.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)
 target_include_directories(rotpatch_geometry PUBLIC ${PROJECT_SOURCE_DIR})

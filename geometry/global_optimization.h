@@ -1,0 +1,80 @@
+#pragma once
+// Global optimisation of the patch assembly (paper Section 3.4, with the options of Section
+// 4.1): one Ceres problem over every patch's profile control points and arc (axis and sweep
+// angle), so that every patch stays an untrimmed rotational patch by construction, minimising
+// E_total = w_c E_c + w_g E_g + w_n E_n + w_t E_t (Eq. 11) [+ w_p E_p, Eq. 12].
+//
+// Symbols follow the paper: wc, wg, wn, wt, wp are w_c, w_g, w_n, w_t and the planarity weight;
+// nu, nv, ns are n_u, n_v, n_s.
+
+#include "geometry/patch_assembly.h"
+#include "geometry/status.h"
+
+namespace rotpatch {
+
+/// Options of the global optimisation; defaults are the paper's (Section 3.4).
+struct GlobalOptimizationOptions {
+  double wc = 10.0;   ///< closeness E_c (sum of F_patch, Eq. 7)
+  double wg = 1.0;    ///< gap closure E_g (Eq. 8)
+  double wn = 0.1;    ///< surface smoothness E_n (Eq. 9)
+  double wt = 0.01;   ///< edge smoothness E_t (Eq. 10)
+  /// Profile smoothness w_s F_s inside F_patch (Eq. 6-7). The paper gives no value for Eq. 7;
+  /// its 0.01 of Eq. 4 (hundreds of points) shrinks a profile by about 0.15% of the diagonal
+  /// against the 36 samples here (measured on exact C1 assemblies), so the default only keeps
+  /// the problem well-posed.
+  double ws = 1e-6;
+  int nu = 5;         ///< closeness samples (nu + 1) x (nv + 1) per patch
+  int nv = 5;
+  int ns = 5;         ///< samples (ns + 1) per pair of adjacent sides (E_g, E_n)
+  /// E_p (Eq. 12, Section 4.1 "panel planarity"): profiles coplanar with their axes. After the
+  /// solve each profile is projected exactly onto its plane through the axis, so that the faces
+  /// of the tessellation are planar to rounding (a conical and circular mesh).
+  bool planar = false;
+  double wp = 1.0;    ///< weight of E_p
+  /// Factor on the closeness weight of samples on the surface's boundary (Section 4.1,
+  /// boundary preservation); 1 means no preference.
+  double boundaryWeight = 1.0;
+  int outerIterations = 5;       ///< closest-point updates, each followed by one solve
+  int maxSolverIterations = 50;  ///< Levenberg-Marquardt iterations per solve
+  /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
+  /// E_t stay smooth where the gap closes.
+  double gapEpsilon = 1e-5;
+};
+
+/// The energies of Eq. 7-10 and 12, unweighted (normalised units).
+struct AssemblyEnergies {
+  double Ec = 0.0;  ///< sum over patches of F_patch (squared distances + ws F_s)
+  double Eg = 0.0;
+  double En = 0.0;
+  double Et = 0.0;
+  double Ep = 0.0;
+};
+
+/// What the optimisation did.
+struct GlobalOptimizationReport {
+  AssemblyEnergies initial;       ///< at the start (targets of the first update)
+  AssemblyEnergies final;         ///< at the end (targets updated once more)
+  double gapBefore = 0.0;         ///< largestGap before (normalised units)
+  double gapAfter = 0.0;          ///< and after
+  int solverIterations = 0;       ///< summed over the solves
+};
+
+/// Optimises the assembly's patches in place. With assembly.symmetry enabled only the primary
+/// patches are variables and the others are set to their exact mirror images. All patches must
+/// have the same number of profile control points (4 to 8). Fails (kInvalidInput) on bad
+/// options or a malformed assembly, (kNotConverged) if Ceres reports a numerical failure.
+Result<GlobalOptimizationReport> optimizeAssembly(PatchAssembly& assembly,
+                                                  const GlobalOptimizationOptions& options = {});
+
+/// The energies of the assembly as it is, with the closeness targets updated for it.
+AssemblyEnergies assemblyEnergies(const PatchAssembly& assembly,
+                                  const GlobalOptimizationOptions& options = {});
+
+/// Projects each profile's control points onto the plane through the patch's axis that fits
+/// them best (least squares), so that E_p is zero to rounding (Section 4.1).
+void makeProfilesPlanar(PatchAssembly& assembly);
+
+/// Sets every non-primary patch to the mirror image of its primary (symmetry enabled only).
+void applySymmetry(PatchAssembly& assembly);
+
+}  // namespace rotpatch

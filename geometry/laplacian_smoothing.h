@@ -1,0 +1,25 @@
+#pragma once
+// Third-order Laplacian smoothing with uniform weights (Botsch and Kobbelt 2004), as used by the
+// post-processing of paper Section 3.6 (Step 2): the free vertices solve L^3 x = 0, the others
+// stay fixed, in one sparse linear solve.
+
+#include <vector>
+
+#include "geometry/mesh.h"
+#include "geometry/status.h"
+
+namespace rotpatch {
+
+/// The uniform Laplacian L x_v = mean of x over neighbours[v] - x_v (a vertex with no neighbours
+/// has L x_v = 0). Smoothing solves (L^3 X)_v = 0 for every free vertex v with the other rows of
+/// X fixed; X (#V x 3) is updated in place. neighbours[v] lists the umbrella of v (on a mesh
+/// boundary, callers pass the two boundary neighbours so that the boundary curve is smoothed
+/// along itself). Fails (kNotConverged) if the system is singular and the regularised
+/// least-squares fallback fails too.
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X);
+
+/// The umbrella vector mean(neighbours) - x_v of one vertex.
+Vec3 umbrella(const std::vector<std::vector<int>>& neighbours, const MatX3& X, int v);
+
+}  // namespace rotpatch

@@ -1,0 +1,73 @@
+#pragma once
+// Post-processing (paper Section 3.6): the discrete patch tessellations merged into one seamless
+// quad mesh, smoothed by third-order Laplacian smoothing in a transition region that grows until
+// the mesh is smooth, so that every face either keeps its patch row shape (fixed) or is a
+// transition face.
+
+#include <array>
+#include <vector>
+
+#include "geometry/patch_assembly.h"
+#include "geometry/status.h"
+#include "geometry/tessellation.h"
+
+namespace rotpatch {
+
+/// Options of the post-processing; the defaults are the paper's (Section 4).
+struct PostProcessOptions {
+  /// delta_s (Step 3). The paper tests the distance of a vertex from the average of its
+  /// neighbours. Here that distance is (a) taken along the vertex normal (across the boundary
+  /// curve for a boundary vertex), so that a change of face size across a seam, which every
+  /// tessellation of patches of different radii has, does not count as roughness; (b) divided
+  /// by the mean length of the vertex's edges, so that delta_s is dimensionless (0.05 is a kink
+  /// of about 11 degrees); and (c) taken in excess of what the vertex has in its own patch
+  /// tessellation (for a seam vertex: the most its unmerged neighbours have), so that curvature
+  /// at a coarse resolution does not make the region grow into the patches.
+  double deltaS = 0.05;
+  /// Step 4: the largest number of growth rounds (each followed by one smoothing solve).
+  int maxIterations = 30;
+  /// Vertices on the surface's boundary are never freed (Section 4.1, boundary preservation).
+  bool preserveBoundary = false;
+  /// A merged vertex whose counterparts coincide to within this (relative to the bounding-box
+  /// diagonal) is a closed seam: it stays fixed unless it fails the delta_s test, so that
+  /// exactly fitting patches (the C1 family, Section 4.2) need no transition region.
+  double mergeTolerance = 1e-11;
+};
+
+/// The seamless quad mesh, in normalised units.
+struct QuadMesh {
+  MatX3 vertices;                          ///< #V x 3
+  std::vector<std::array<int, 4>> faces;   ///< counter-clockwise seen from the front
+  std::vector<int> facePatch;              ///< per face: the patch it was tessellated from
+  std::vector<int> faceRow;                ///< per face: j (its v interval) in that patch
+  std::vector<int> faceColumn;             ///< per face: i (its u interval) in that patch
+  std::vector<char> faceFixed;             ///< 1: the face keeps its row's shape exactly
+  std::vector<char> vertexFree;            ///< smoothed (in the transition region)
+  std::vector<char> vertexMerged;          ///< on a former seam (shared by several patches)
+  std::vector<char> vertexMoved;           ///< moved by the merge by more than the tolerance
+  std::vector<char> vertexBoundary;        ///< on the surface's boundary
+  /// Per patch, per grid index (PatchGrid::index): the mesh vertex.
+  std::vector<std::vector<int>> gridVertex;
+  int iterations = 0;                      ///< growth rounds made
+  bool converged = false;                  ///< Step 4 ended because every vertex passed
+
+  int numFaces() const { return static_cast<int>(faces.size()); }
+  int numTransitionFaces() const;
+  /// k_f of Table 1: the number of rows (patch, row) that keep at least one fixed face.
+  int numFixedRows() const;
+};
+
+/// Steps 1-4 of Section 3.6: boundary vertices of the tessellations identified through the
+/// contacts and moved to their average (Step 1), the merged vertices that moved (or fail delta_s)
+/// freed, then smoothing (Step 2) and growth (Step 3) until every fixed vertex next to a free
+/// one passes delta_s or maxIterations is reached (Step 4). With mirror symmetry the free set is
+/// kept mirror-symmetric. Fails (kInternal) if the merged mesh is not manifold.
+Result<QuadMesh> postProcess(const PatchAssembly& assembly, const SideCounts& counts,
+                             const std::vector<PatchGrid>& grids,
+                             const PostProcessOptions& options = {});
+
+/// Edges of the quad mesh that lie on former seams (both ends merged and the edge on a patch
+/// side), as vertex pairs.
+std::vector<std::array<int, 2>> seamEdges(const QuadMesh& mesh);
+
+}  // namespace rotpatch

@@ -1,0 +1,43 @@
+#pragma once
+// Exact C1 assemblies as test inputs (paper Section 4.2): a sweep sampled into an irregular
+// triangle mesh, moved rigidly, loaded and normalised like a user's file, with the assembly of
+// its exact patches in the same normalised frame.
+
+#include <gtest/gtest.h>
+
+#include "examples/generators/c1_assembly.h"
+#include "examples/generators/sampling.h"
+#include "geometry/input_surface.h"
+
+namespace rotpatch::testing {
+
+struct C1Case {
+  InputSurface input;           ///< the mesh as the pipeline loads it (normalised)
+  examples::C1Sweep sweep;      ///< the exact sweep in the normalised frame
+  PatchAssembly assembly;       ///< its exact patches on the normalised mesh
+  double diagonal = 0.0;        ///< bounding-box diagonal (normalised units)
+};
+
+inline C1Case makeC1Case(const examples::C1Sweep& sweep, int triangles, unsigned seed,
+                         unsigned motionSeed) {
+  C1Case c;
+  std::vector<int> facePatch;
+  PolygonSoup soup = sweep.sample(triangles, seed, &facePatch);
+  examples::RigidMotion m = examples::randomRigidMotion(motionSeed);
+  examples::applyMotion(soup, m);
+  auto in = makeInputSurface(soup, "c1");
+  EXPECT_TRUE(in.isOk()) << in.status().message();
+  c.input = std::move(in.value());
+  const Normalization& n = c.input.transform;
+  // x_norm = (R x + t - center) * scale
+  c.sweep = examples::transformedSweep(sweep, n.scale, m.R, (m.t - n.center) * n.scale);
+  PolygonSoup normalised = toSoup(c.input.mesh);
+  EXPECT_EQ(normalised.faces.size(), facePatch.size());
+  c.assembly = examples::c1Assembly(c.sweep, normalised, facePatch);
+  Eigen::AlignedBox3d box;
+  for (auto v : c.input.mesh.vertices()) box.extend(toEigen(c.input.mesh.point(v)));
+  c.diagonal = box.diagonal().norm();
+  return c;
+}
+
+}  // namespace rotpatch::testing
