@@ -8,9 +8,12 @@ add_library(rotpatch_geometry
   mesh_check.cpp
   mesh_io.cpp
   patch_assembly.cpp
+  pipeline.cpp
   polygon_soup.cpp
   post_process.cpp
   rotational_patch.cpp
+  run_output.cpp
+  run_statistics.cpp
   seam_snapping.cpp
   tessellation.cpp
   triangle_distance.cpp
@@ -19,5 +22,5 @@ add_library(rotpatch::geometry ALIAS rotpatch_geometry)
 target_include_directories(rotpatch_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotpatch_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE CGAL::CGAL Ceres::ceres TBB::tbb)
+  PRIVATE CGAL::CGAL Ceres::ceres TBB::tbb nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch_geometry)

@@ -17,6 +17,7 @@ add_executable(geometry_tests
   geometry/mesh_io_test.cpp
   geometry/post_process_test.cpp
   geometry/rotational_patch_test.cpp
+  geometry/tessellation_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
   rotpatch_test_support)

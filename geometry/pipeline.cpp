@@ -1,0 +1,255 @@
+#include "geometry/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <queue>
+
+#include "geometry/triangle_distance.h"
+
+namespace rotpatch {
+
+namespace {
+
+class Stopwatch {
+ public:
+  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  double lap() {
+    auto now = std::chrono::steady_clock::now();
+    double s = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+void addStage(std::vector<std::pair<std::string, double>>& stages, const std::string& name,
+              double seconds) {
+  for (auto& [n, s] : stages)
+    if (n == name) {
+      s += seconds;
+      return;
+    }
+  stages.emplace_back(name, seconds);
+}
+
+// A bounding-box hierarchy over triangles for closest-point queries.
+struct TriangleTree {
+  struct Node {
+    Eigen::AlignedBox3d box;
+    int left = -1, right = -1;  // children, or -1
+    int begin = 0, end = 0;     // triangle range in order (leaves)
+  };
+  MatX3 V;
+  std::vector<std::array<int, 3>> F;
+  std::vector<int> order;
+  std::vector<Node> nodes;
+
+  Eigen::AlignedBox3d boxOf(int t) const {
+    Eigen::AlignedBox3d b;
+    for (int k = 0; k < 3; ++k) b.extend(V.row(F[t][k]).transpose());
+    return b;
+  }
+  int build(int begin, int end) {
+    Node n;
+    n.begin = begin;
+    n.end = end;
+    for (int i = begin; i < end; ++i) n.box.extend(boxOf(order[i]));
+    const int id = static_cast<int>(nodes.size());
+    nodes.push_back(n);
+    if (end - begin > 8) {
+      int axis;
+      n.box.sizes().maxCoeff(&axis);
+      const int mid = (begin + end) / 2;
+      std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                       [&](int a, int b) { return boxOf(a).center()[axis] < boxOf(b).center()[axis]; });
+      const int l = build(begin, mid);
+      const int r = build(mid, end);
+      nodes[id].left = l;
+      nodes[id].right = r;
+    }
+    return id;
+  }
+  Vec3 closest(const Vec3& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 bestP = p;
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    queue.push({nodes[0].box.squaredExteriorDistance(p), 0});
+    while (!queue.empty()) {
+      auto [d, id] = queue.top();
+      queue.pop();
+      if (d >= best) break;
+      const Node& n = nodes[id];
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const auto& t = F[order[i]];
+          Vec3 q = closestPointOnTriangle(p, V.row(t[0]).transpose(), V.row(t[1]).transpose(),
+                                          V.row(t[2]).transpose());
+          double dq = (q - p).squaredNorm();
+          if (dq < best) {
+            best = dq;
+            bestP = q;
+          }
+        }
+      } else {
+        queue.push({nodes[n.left].box.squaredExteriorDistance(p), n.left});
+        queue.push({nodes[n.right].box.squaredExteriorDistance(p), n.right});
+      }
+    }
+    return bestP;
+  }
+};
+
+bool splitSidesChanged(const SideCounts& a, const SideCounts& b) {
+  for (size_t p = 0; p < a.count.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+      if (a.count[p][k].size() > 1 && a.count[p][k] != b.count[p][k]) return true;
+  return false;
+}
+
+bool hasSplitSides(const SideCounts& c) {
+  for (const auto& sides : c.count)
+    for (const auto& s : sides)
+      if (s.size() > 1) return true;
+  return false;
+}
+
+}  // namespace
+
+ClosestPointFn closestPointOn(const TriMesh& mesh) {
+  auto tree = std::make_shared<TriangleTree>();
+  tree->V = vertexMatrix(mesh);
+  for (auto f : mesh.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    tree->F.push_back(t);
+  }
+  tree->order.resize(tree->F.size());
+  std::iota(tree->order.begin(), tree->order.end(), 0);
+  if (!tree->F.empty()) tree->build(0, static_cast<int>(tree->F.size()));
+  return [tree](const Vec3& p) { return tree->nodes.empty() ? p : tree->closest(p); };
+}
+
+double defaultEdgeLength(const TriMesh& mesh, int targetFaces) {
+  double area = 0.0;
+  for (auto f : mesh.faces()) {
+    std::array<Vec3, 3> x;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) x[k++] = toEigen(mesh.point(v));
+    area += 0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm();
+  }
+  return std::sqrt(area / std::max(1, targetFaces));
+}
+
+void retargetToMesh(PatchAssembly& as, const QuadMesh& mesh, const std::vector<PatchGrid>& grids) {
+  TargetSurface t;
+  t.vertices = mesh.vertices;
+  t.faces.resize(2 * static_cast<Eigen::Index>(mesh.faces.size()), 3);
+  for (auto& tg : as.targets) tg.faces.clear();
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& q = mesh.faces[f];
+    auto X = [&](int i) -> Vec3 { return mesh.vertices.row(q[i]).transpose(); };
+    const Eigen::Index r = 2 * static_cast<Eigen::Index>(f);
+    if ((X(2) - X(0)).norm() <= (X(3) - X(1)).norm()) {
+      t.faces.row(r) << q[0], q[1], q[2];
+      t.faces.row(r + 1) << q[0], q[2], q[3];
+    } else {
+      t.faces.row(r) << q[0], q[1], q[3];
+      t.faces.row(r + 1) << q[1], q[2], q[3];
+    }
+    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(r));
+    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(r + 1));
+  }
+  for (int p = 0; p < as.numPatches(); ++p) {
+    const PatchGrid& g = grids[p];
+    for (int k = 0; k < 4; ++k) {
+      const int n = isArcSide(k) ? g.nu : g.nv;
+      MatX3 poly(n + 1, 3);
+      for (int m = 0; m <= n; ++m) poly.row(m) = mesh.vertices.row(mesh.gridVertex[p][g.sideIndex(k, m)]);
+      as.targets[p].sides[k] = poly;
+      as.targets[p].corners[k] = poly.row(0).transpose();
+    }
+  }
+  as.target = std::move(t);
+}
+
+Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly as,
+                                       const PipelineOptions& options,
+                                       std::vector<std::pair<std::string, double>> stages) {
+  Stopwatch sw;
+  if (options.iterate < 0) return Status::invalidInput("run: the number of further rounds must be >= 0");
+  if (!(options.snapTolerance >= 0)) return Status::invalidInput("run: the snap tolerance must be >= 0");
+  if (!(options.edgeLength >= 0) || !std::isfinite(options.edgeLength))
+    return Status::invalidInput("run: the edge length must be positive");
+  if (!(options.post.deltaS > 0)) return Status::invalidInput("run: delta_s must be positive");
+  PipelineResult res;
+  res.edgeLength = options.edgeLength > 0 ? options.edgeLength
+                                          : defaultEdgeLength(input.mesh, options.targetFaces);
+  TessellationOptions to;
+  to.edgeLength = res.edgeLength;
+  GlobalOptimizationOptions oo = options.optimization;
+  oo.boundaryWeight = options.preserveBoundary ? options.boundaryWeight : 1.0;
+  PostProcessOptions po = options.post;
+  po.preserveBoundary = options.preserveBoundary;
+  Eigen::AlignedBox3d box;
+  for (auto v : input.mesh.vertices()) box.extend(toEigen(input.mesh.point(v)));
+  const double diag = box.diagonal().norm();
+  double totalOptimization = 0, totalTess = 0, totalPost = 0;
+  for (int round = 0; round <= options.iterate; ++round) {
+    sw.lap();
+    if (round > 0) retargetToMesh(as, res.mesh, res.grids);
+    auto counts0 = computeSideCounts(as, to);
+    if (!counts0) return counts0.status();
+    alignJunctionsToCounts(as, counts0.value());
+    auto opt = optimizeAssembly(as, oo);
+    if (!opt) return opt.status();
+    auto counts = computeSideCounts(as, to);
+    if (!counts) return counts.status();
+    if (hasSplitSides(counts.value()) && splitSidesChanged(counts0.value(), counts.value())) {
+      alignJunctionsToCounts(as, counts.value());
+      opt = optimizeAssembly(as, oo);
+      if (!opt) return opt.status();
+    }
+    res.optimization = opt.value();
+    res.stats.largestGap = largestGap(as) / diag;
+    res.snap = snapProfileSeams(as, options.snapTolerance * res.edgeLength);
+    totalOptimization += sw.lap();
+    counts = computeSideCounts(as, to);
+    if (!counts) return counts.status();
+    res.counts = std::move(counts.value());
+    res.grids = tessellate(as, res.counts);
+    totalTess += sw.lap();
+    auto qm = postProcess(as, res.counts, res.grids, po);
+    if (!qm) return qm.status();
+    res.mesh = std::move(qm.value());
+    totalPost += sw.lap();
+    res.rounds = round + 1;
+  }
+  addStage(stages, "optimisation", totalOptimization);
+  addStage(stages, "tessellation", totalTess);
+  addStage(stages, "post_processing", totalPost);
+  sw.lap();
+  RunStatistics& st = res.stats;
+  st.np = as.numPatches();
+  countShapes(res.mesh, st);
+  st.Ec = res.optimization.final.Ec;
+  st.Eg = res.optimization.final.Eg;
+  st.En = res.optimization.final.En;
+  deviationStats(res.mesh, closestPointOn(input.mesh), diag, st);
+  st.maxKinkDeg = maxKinkDegrees(res.mesh);
+  addStage(stages, "statistics", sw.lap());
+  st.stages = std::move(stages);
+  st.tSeconds = 0.0;
+  for (const auto& s : st.stages) st.tSeconds += s.second;
+  res.assembly = std::move(as);
+  return res;
+}
+
+}  // namespace rotpatch

@@ -1,0 +1,82 @@
+#pragma once
+// The whole method from an assembly (or a segmentation) to the seamless quad mesh: patch
+// replacement and global optimisation (paper Section 3.4), tessellation (3.5), post-processing
+// (3.6), the options of Section 4.1 and the statistics of Table 1. The options of every stage
+// live here once, with the paper's defaults.
+
+#include <string>
+#include <vector>
+
+#include "geometry/global_optimization.h"
+#include "geometry/input_surface.h"
+#include "geometry/patch_assembly.h"
+#include "geometry/post_process.h"
+#include "geometry/run_statistics.h"
+#include "geometry/seam_snapping.h"
+#include "geometry/status.h"
+#include "geometry/tessellation.h"
+
+namespace rotpatch {
+
+/// How mirror symmetry is chosen (Section 4.1): none, detected, or about the plane through the
+/// bounding-box centre orthogonal to x, y or z (input coordinates).
+enum class SymmetryMode { kNone, kAuto, kX, kY, kZ };
+
+/// Options of the run (`rotpatch run`).
+struct PipelineOptions {
+  /// epsilon_s of the segmentation (Section 3.3), normalised units (mean squared distance).
+  double epsS = 0.0025;
+  /// l*, the target edge length (Section 3.5), normalised units; 0 chooses it so that the mesh
+  /// has about `targetFaces` faces (sqrt(area / targetFaces)).
+  double edgeLength = 0.0;
+  int targetFaces = 3500;
+  GlobalOptimizationOptions optimization;  ///< weights {10, 1, 0.1, 0.01}, n_u = n_v = n_s = 5
+  PostProcessOptions post;                 ///< delta_s = 0.05
+  /// Boundary preservation (Section 4.1): closeness weight factor on boundary samples, and the
+  /// boundary vertices kept fixed in the post-processing.
+  bool preserveBoundary = false;
+  double boundaryWeight = 10.0;
+  SymmetryMode symmetry = SymmetryMode::kNone;
+  /// The iterative strategy (Section 4.1): this many further rounds, each taking the smoothed
+  /// mesh as the new target and optimising again.
+  int iterate = 0;
+  /// Seam snapping (seam_snapping.h): profile seams with a gap below this fraction of l* are
+  /// closed exactly; 0 disables it.
+  double snapTolerance = 0.05;
+  unsigned seed = 1;
+};
+
+/// Everything a run produces (normalised units).
+struct PipelineResult {
+  PatchAssembly assembly;             ///< the optimised patches
+  SideCounts counts;
+  std::vector<PatchGrid> grids;       ///< the patch tessellations before merging
+  QuadMesh mesh;                      ///< the final seamless mesh
+  GlobalOptimizationReport optimization;  ///< of the last round
+  SeamSnapReport snap;                ///< of the last round
+  double edgeLength = 0.0;            ///< l* used (normalised)
+  int rounds = 1;                     ///< optimisation rounds made
+  RunStatistics stats;
+};
+
+/// The default l* for an input (normalised units): sqrt(area / targetFaces).
+double defaultEdgeLength(const TriMesh& mesh, int targetFaces);
+
+/// Runs optimisation, tessellation, post-processing and statistics on an assembly built for
+/// `input` (its target must be in input.mesh's normalised frame). `stages` already done (for
+/// example loading and segmentation) are kept at the front of the statistics. Errors: bad
+/// options (kInvalidInput), solver or invariant failures.
+Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly assembly,
+                                       const PipelineOptions& options,
+                                       std::vector<std::pair<std::string, double>> stages = {});
+
+/// Makes the smoothed mesh the target of the next round (Section 4.1, iterative strategy): the
+/// triangulated mesh, each patch's faces, corners and side polylines taken from it.
+void retargetToMesh(PatchAssembly& assembly, const QuadMesh& mesh,
+                    const std::vector<PatchGrid>& grids);
+
+/// Closest points on a triangle mesh (normalised units), brute force over a bounding-box
+/// hierarchy; used for the deviation statistics.
+ClosestPointFn closestPointOn(const TriMesh& mesh);
+
+}  // namespace rotpatch

@@ -1,0 +1,34 @@
+#pragma once
+// The files of `rotpatch run` (docs/formats.md), in the input's units, each written atomically:
+// quadmesh.obj, patches.json, patches_tessellated.obj and report.json.
+
+#include <string>
+
+#include "geometry/normalization.h"
+#include "geometry/pipeline.h"
+#include "geometry/polygon_soup.h"
+#include "geometry/status.h"
+
+namespace rotpatch {
+
+/// The final mesh as a soup in input units: for each patch and row its fixed faces after
+/// `g row_<patch>_<row>`, then every transition face after `g transition`.
+PolygonSoup quadMeshSoup(const QuadMesh& mesh, const Normalization& transform);
+
+/// The patch tessellations before merging, one `g patch_<id>` group each, in input units.
+PolygonSoup tessellationSoup(const std::vector<PatchGrid>& grids, const Normalization& transform);
+
+/// DIR/quadmesh.obj.
+Status writeQuadMesh(const std::string& path, const QuadMesh& mesh, const Normalization& transform);
+/// DIR/patches_tessellated.obj.
+Status writeTessellations(const std::string& path, const std::vector<PatchGrid>& grids,
+                          const Normalization& transform);
+/// DIR/patches.json: per patch its axis (point and unit direction), angle range (radians),
+/// profile control points (input units) and n_u, n_v.
+Status writePatchesJson(const std::string& path, const PatchAssembly& assembly,
+                        const SideCounts& counts, const Normalization& transform);
+/// DIR/report.json with exactly the keys n_p, n_f, k_f, n_t, r, E_c, E_g, E_n, t_seconds,
+/// rms_deviation, max_deviation, max_kink_deg and stages (seconds per stage).
+Status writeReportJson(const std::string& path, const RunStatistics& stats);
+
+}  // namespace rotpatch

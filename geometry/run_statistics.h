@@ -1,0 +1,51 @@
+#pragma once
+// The statistics of a run, as the paper's Table 1 (n_p, n_f, k_f, n_t, r, E_c, E_g, E_n, t),
+// with the distance of the result from the input, the largest kink across former seams and the
+// time of each stage.
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geometry/global_optimization.h"
+#include "geometry/post_process.h"
+
+namespace rotpatch {
+
+/// Table 1 and the deviations of one run.
+struct RunStatistics {
+  int np = 0;           ///< n_p, patches
+  int nf = 0;           ///< n_f, faces of the final mesh
+  int kf = 0;           ///< k_f, rows (patch, row) of congruent fixed faces
+  int nt = 0;           ///< n_t, transition faces
+  double r = 0.0;       ///< 1 - (k_f + n_t) / n_f, the reduction of distinct shapes
+  double Ec = 0.0;      ///< E_c, E_g, E_n of the optimised assembly (unweighted, normalised)
+  double Eg = 0.0;
+  double En = 0.0;
+  double tSeconds = 0.0;       ///< total time
+  double rmsDeviation = 0.0;   ///< result to input, RMS, relative to the bbox diagonal
+  double maxDeviation = 0.0;   ///< result to input, largest, relative to the bbox diagonal
+  double maxKinkDeg = 0.0;     ///< largest kink across a former seam (see maxKinkDegrees)
+  double largestGap = 0.0;     ///< of the optimised patches before snapping, relative to diag
+  std::vector<std::pair<std::string, double>> stages;  ///< seconds per stage, in order
+};
+
+/// The closest point of the input surface to a point (normalised units).
+using ClosestPointFn = std::function<Vec3(const Vec3&)>;
+
+/// Fills n_f, k_f, n_t, r from the mesh.
+void countShapes(const QuadMesh& mesh, RunStatistics& stats);
+
+/// RMS and largest distance from the mesh (its vertices and face centres) to the input, divided
+/// by `diagonal`.
+void deviationStats(const QuadMesh& mesh, const ClosestPointFn& closest, double diagonal,
+                    RunStatistics& stats);
+
+/// The largest kink (degrees) across a former seam: at an edge between faces of two patches,
+/// the angle between the two faces' normals less the mean of the same angles at the next edges
+/// of the row on either side, so that the surface's own curvature does not count (0 for a
+/// smooth seam at any resolution, the kink angle for a crease).
+double maxKinkDegrees(const QuadMesh& mesh);
+
+}  // namespace rotpatch

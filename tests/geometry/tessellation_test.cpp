@@ -1,0 +1,125 @@
+#include "geometry/tessellation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "examples/generators/c1_sweep.h"
+#include "tests/support/c1_case.h"
+#include "tests/support/t_junction_case.h"
+
+namespace rotpatch {
+namespace {
+
+double sideLength(const RotationalPatch& p, int side, double t0, double t1) {
+  double len = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i)
+    len += (sidePoint(p, side, t0 + (t1 - t0) * (i + 1) / n) - sidePoint(p, side, t0 + (t1 - t0) * i / n)).norm();
+  return len;
+}
+
+// Section 3.5: count = max(1, round(sum l_i / (n_e l*))) per group; opposite sides and shared
+// sides agree.
+TEST(Tessellation, GroupCountsFollowTheRule) {
+  auto c = testing::makeC1Case(examples::c1Canopy(), 3000, 2, 9);
+  for (double l : {0.005, 0.02, 0.2, 5.0}) {
+    SCOPED_TRACE(l);
+    TessellationOptions o;
+    o.edgeLength = l;
+    auto sc = computeSideCounts(c.assembly, o);
+    ASSERT_TRUE(sc.isOk()) << sc.status().message();
+    const int G = static_cast<int>(sc->groupCount.size());
+    std::vector<double> sum(G, 0.0);
+    std::vector<int> ne(G, 0);
+    for (int p = 0; p < c.assembly.numPatches(); ++p)
+      for (int k = 0; k < 4; ++k)
+        for (size_t e = 0; e < sc->partition[p][k].entries.size(); ++e) {
+          const auto& en = sc->partition[p][k].entries[e];
+          int g = sc->group[p][k][e];
+          sum[g] += sideLength(c.assembly.patches[p], k, en.t0, en.t1);
+          ++ne[g];
+        }
+    for (int g = 0; g < G; ++g) {
+      int expected = std::max(1, static_cast<int>(std::lround(sum[g] / (ne[g] * l))));
+      EXPECT_EQ(sc->groupCount[g], expected) << "group " << g;
+    }
+    for (int p = 0; p < c.assembly.numPatches(); ++p) {
+      EXPECT_EQ(sc->group[p][0], sc->group[p][2]) << "opposite arcs of patch " << p;
+      EXPECT_EQ(sc->group[p][1], sc->group[p][3]) << "opposite profiles of patch " << p;
+    }
+    for (const auto& ct : c.assembly.contacts)
+      EXPECT_EQ(sc->group[ct.a.patch][ct.a.side], sc->group[ct.b.patch][ct.b.side]);
+    // The profile sides of all three patches are one group (shared and opposite sides).
+    EXPECT_EQ(sc->group[0][1], sc->group[2][3]);
+  }
+}
+
+TEST(Tessellation, TJunctionLongSideIsTheSumOfTheShortOnes) {
+  PatchAssembly as = testing::tJunctionAssembly(500);
+  for (double l : {0.01, 0.05, 0.13, 0.37}) {
+    SCOPED_TRACE(l);
+    TessellationOptions o;
+    o.edgeLength = l;
+    auto sc = computeSideCounts(as, o);
+    ASSERT_TRUE(sc.isOk()) << sc.status().message();
+    ASSERT_EQ(sc->count[0][2].size(), 2u);
+    EXPECT_EQ(sc->count[0][2][0], sc->nu[2]);
+    EXPECT_EQ(sc->count[0][2][1], sc->nu[1]);
+    EXPECT_EQ(sc->nu[0], sc->nu[1] + sc->nu[2]);
+    EXPECT_EQ(sc->nv[1], sc->nv[2]);
+    EXPECT_GE(sc->nu[1], 1);
+    EXPECT_GE(sc->nu[2], 1);
+    // Each short side rounds its own length (the arcs are 0.6 and 0.9 long at radius 1).
+    EXPECT_EQ(sc->nu[1], std::max(1, static_cast<int>(std::lround(0.6 / l))));
+    EXPECT_EQ(sc->nu[2], std::max(1, static_cast<int>(std::lround(0.9 / l))));
+  }
+}
+
+TEST(Tessellation, UniformGridRowsAreCongruentAlongTheArc) {
+  auto c = testing::makeC1Case(examples::c1Ring(), 3000, 4, 11);
+  TessellationOptions o;
+  o.edgeLength = 0.03;
+  auto sc = computeSideCounts(c.assembly, o);
+  ASSERT_TRUE(sc.isOk());
+  auto grids = tessellate(c.assembly, sc.value());
+  for (size_t p = 0; p < grids.size(); ++p) {
+    const PatchGrid& g = grids[p];
+    Mat3 R;
+    Vec3 t;
+    c.assembly.patches[p].arcStep(1.0 / g.nu, R, t);
+    for (int j = 0; j <= g.nv; ++j)
+      for (int i = 0; i < g.nu; ++i) {
+        Vec3 a = g.points.row(g.index(i, j)).transpose(), b = g.points.row(g.index(i + 1, j)).transpose();
+        EXPECT_LT((R * a + t - b).norm(), 1e-12 * c.diagonal) << "patch " << p << " (" << i << "," << j << ")";
+      }
+  }
+}
+
+TEST(Tessellation, RejectsANonPositiveEdgeLength) {
+  PatchAssembly as = testing::tJunctionAssembly(200);
+  for (double l : {0.0, -1.0, std::nan("")}) {
+    TessellationOptions o;
+    o.edgeLength = l;
+    auto sc = computeSideCounts(as, o);
+    ASSERT_FALSE(sc.isOk());
+    EXPECT_EQ(sc.status().code(), ErrorCode::kInvalidInput);
+  }
+}
+
+TEST(Tessellation, AlignJunctionsPutsTheJunctionAtTheTessellationVertex) {
+  PatchAssembly as = testing::tJunctionAssembly(200);
+  TessellationOptions o;
+  o.edgeLength = 0.13;  // 5 + 7 columns: the junction moves from 0.6 to 7 / 12
+  auto sc = computeSideCounts(as, o);
+  ASSERT_TRUE(sc.isOk());
+  alignJunctionsToCounts(as, sc.value());
+  const int n = sc->nu[0];
+  EXPECT_DOUBLE_EQ(as.contacts[0].a.t1, static_cast<double>(sc->nu[2]) / n);
+  EXPECT_DOUBLE_EQ(as.contacts[1].a.t0, static_cast<double>(sc->nu[2]) / n);
+  EXPECT_DOUBLE_EQ(as.contacts[1].a.t1, 1.0);
+  EXPECT_DOUBLE_EQ(as.contacts[2].a.t0, 0.0);
+}
+
+}  // namespace
+}  // namespace rotpatch
