@@ -574,14 +574,28 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
   applySymmetry(as);
   rep.gapBefore = largestGap(as);
   Builder<M> builder(as, o);
+  const double diag = (as.target.vertices.colwise().maxCoeff() - as.target.vertices.colwise().minCoeff()).norm();
+  auto samplePoints = [&]() {
+    std::vector<Vec3> pts;
+    for (const auto& p : as.patches)
+      for (int j = 0; j <= o.nv; ++j)
+        for (int i = 0; i <= o.nu; ++i) pts.push_back(p.point(static_cast<double>(i) / o.nu, static_cast<double>(j) / o.nv));
+    return pts;
+  };
   for (int it = 0; it < o.outerIterations; ++it) {
     auto targets = closenessTargets(as, o, false);
     Variables V = variablesOf(as);
     if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, o, true));
+    const std::vector<Vec3> before = samplePoints();
     auto iters = builder.solve(V, targets);
     if (!iters) return iters.status();
     rep.solverIterations += iters.value();
+    rep.outerIterations = it + 1;
     writeBack(V, as);
+    const std::vector<Vec3> after = samplePoints();
+    double moved = 0.0;
+    for (size_t i = 0; i < after.size(); ++i) moved = std::max(moved, (after[i] - before[i]).norm());
+    if (moved <= o.outerTolerance * diag) break;
   }
   if (o.planar) makeProfilesPlanar(as);
   Variables V = variablesOf(as);
@@ -607,7 +621,8 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
       return Status::invalidInput("global optimisation: patches with different profile sizes");
   if (m < kMinM || m > kMaxM)
     return Status::invalidInput("global optimisation: profiles need 4 to 8 control points");
-  if (o.nu < 1 || o.nv < 1 || o.ns < 1 || o.outerIterations < 0 || o.maxSolverIterations < 1)
+  if (o.nu < 1 || o.nv < 1 || o.ns < 1 || o.outerIterations < 0 || o.maxSolverIterations < 1 ||
+      !(o.outerTolerance >= 0))
     return Status::invalidInput("global optimisation: sample counts and iterations must be positive");
   for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.boundaryWeight})
     if (!(w >= 0) || !std::isfinite(w))

@@ -34,7 +34,11 @@ struct GlobalOptimizationOptions {
   /// Factor on the closeness weight of samples on the surface's boundary (Section 4.1,
   /// boundary preservation); 1 means no preference.
   double boundaryWeight = 1.0;
-  int outerIterations = 5;       ///< closest-point updates, each followed by one solve
+  /// Closest-point updates, each followed by one solve, at most; the loop stops earlier when no
+  /// sample moved by more than `outerTolerance` (relative to the target's bounding-box
+  /// diagonal) in the last solve.
+  int outerIterations = 30;
+  double outerTolerance = 1e-7;
   int maxSolverIterations = 50;  ///< Levenberg-Marquardt iterations per solve
   /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
   /// E_t stay smooth where the gap closes.
@@ -57,6 +61,7 @@ struct GlobalOptimizationReport {
   double gapBefore = 0.0;         ///< largestGap before (normalised units)
   double gapAfter = 0.0;          ///< and after
   int solverIterations = 0;       ///< summed over the solves
+  int outerIterations = 0;        ///< closest-point updates made
 };
 
 /// Optimises the assembly's patches in place. With assembly.symmetry enabled only the primary

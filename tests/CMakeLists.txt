@@ -14,6 +14,7 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 
 add_executable(geometry_tests
   geometry/bspline_test.cpp
+  geometry/global_optimization_test.cpp
   geometry/mesh_io_test.cpp
   geometry/post_process_test.cpp
   geometry/rotational_patch_test.cpp

@@ -41,3 +41,29 @@ inline C1Case makeC1Case(const examples::C1Sweep& sweep, int triangles, unsigned
 }
 
 }  // namespace rotpatch::testing
+
+namespace rotpatch::testing {
+
+/// A mirror-symmetric C1 sweep: the palindromic arc spline (1/8, 6), (-1/6, 2.75), (-1/6, 2.75),
+/// (1/8, 6) with the canopy's profile; patch i is the mirror image of patch 3 - i in the normal
+/// plane of the spline at its middle.
+inline examples::C1Sweep symmetricC1Sweep() {
+  examples::ArcSplineSpec s;
+  s.pieces = {{1.0 / 8, 6.0}, {-1.0 / 6, 2.75}, {-1.0 / 6, 2.75}, {1.0 / 8, 6.0}};
+  Eigen::MatrixX2d prof(4, 2);
+  prof << -3.2, 0.0, -2.0, 3.4, 2.2, 3.6, 3.3, 0.3;
+  return examples::makeC1Sweep(s, prof);
+}
+
+/// Sets the symmetry of a C1 case built from symmetricC1Sweep.
+inline void setC1Symmetry(C1Case& c) {
+  AssemblySymmetry& sym = c.assembly.symmetry;
+  sym.enabled = true;
+  sym.mirrorOf = {3, 2, 1, 0};
+  sym.primary = {true, true, false, false};
+  const RotationalPatch& mid = c.sweep.patches[2];
+  sym.planePoint = mid.point(0, 0.5);
+  sym.planeNormal = mid.du(0, 0.5).normalized();
+}
+
+}  // namespace rotpatch::testing
