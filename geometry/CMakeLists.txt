@@ -1,11 +1,13 @@
 # rotpatch::geometry — input, the rotational-patch model, fitting, field, layout, optimisation.
 add_library(rotpatch_geometry
   atomic_file.cpp
+  axis_fit.cpp
   bspline.cpp
   input_surface.cpp
   mesh_check.cpp
   mesh_io.cpp
   polygon_soup.cpp
+  profile_fit.cpp
   rotational_patch.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)

@@ -34,7 +34,9 @@ struct Line3 {
   Vec3 project(const Vec3& p) const { return point + (p - point).dot(direction) * direction; }
   /// Angle between the two lines' directions, in [0, pi/2] (lines are unoriented).
   double angleTo(const Line3& other) const {
-    return std::acos(std::min(1.0, std::abs(direction.dot(other.direction))));
+    // atan2 of |sin| and |cos| keeps full precision for small angles (acos does not).
+    return std::atan2(direction.cross(other.direction).norm(),
+                      std::abs(direction.dot(other.direction)));
   }
 };
 

@@ -13,6 +13,7 @@ target_compile_definitions(rotpatch_test_support INTERFACE
 target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_executable(geometry_tests
+  geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
   geometry/mesh_io_test.cpp
   geometry/rotational_patch_test.cpp
