@@ -1,1 +1,4 @@
 # Benchmarks (make bench); never part of the tests.
+add_executable(bench_fit bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE rotpatch::geometry rotpatch::examples)
+rotpatch_warnings(bench_fit)

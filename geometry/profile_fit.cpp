@@ -18,55 +18,94 @@ using Ctrl2 = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMaxControlPoints, 2>;
 using System = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * kMaxControlPoints,
                              2 * kMaxControlPoints>;
 using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kMaxControlPoints, 1>;
-using Vec8 = Eigen::Matrix<double, 8, 1>;
-using Mat8 = Eigen::Matrix<double, 8, 8>;
 
-Vec2 apply(const Ctrl2& c, const BasisWeights& b) {
-  Vec2 p = Vec2::Zero();
-  for (int i = 0; i < 4; ++i) p += b.w[i] * c.row(b.first + i).transpose();
-  return p;
+// The curve at one parameter: the segment, the basis weights of the point and of its first
+// and second derivatives, and their values.
+struct Foot {
+  double t = 0;
+  int first = 0;
+  double w0[4], w1[4], w2[4];
+  Vec2 P, d1, d2;
+};
+
+inline void evalFoot(const Ctrl2& c, double t, Foot& f) {
+  const int n = static_cast<int>(c.rows()) - 3;
+  t = std::clamp(t, 0.0, 1.0);
+  const double s = t * n;
+  const int seg = std::min(static_cast<int>(s), n - 1);
+  const double u = s - seg, u2 = u * u, u3 = u2 * u, v = 1 - u;
+  const double dn = n, dn2 = dn * dn;
+  f.t = t;
+  f.first = seg;
+  f.w0[0] = v * v * v / 6;
+  f.w0[1] = (3 * u3 - 6 * u2 + 4) / 6;
+  f.w0[2] = (-3 * u3 + 3 * u2 + 3 * u + 1) / 6;
+  f.w0[3] = u3 / 6;
+  f.w1[0] = -v * v / 2 * dn;
+  f.w1[1] = (3 * u2 - 4 * u) / 2 * dn;
+  f.w1[2] = (-3 * u2 + 2 * u + 1) / 2 * dn;
+  f.w1[3] = u2 / 2 * dn;
+  f.w2[0] = v * dn2;
+  f.w2[1] = (3 * u - 2) * dn2;
+  f.w2[2] = (-3 * u + 1) * dn2;
+  f.w2[3] = u * dn2;
+  double px = 0, py = 0, ax = 0, ay = 0, bx = 0, by = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double cx = c(seg + i, 0), cy = c(seg + i, 1);
+    px += f.w0[i] * cx;
+    py += f.w0[i] * cy;
+    ax += f.w1[i] * cx;
+    ay += f.w1[i] * cy;
+    bx += f.w2[i] * cx;
+    by += f.w2[i] * cy;
+  }
+  f.P = Vec2(px, py);
+  f.d1 = Vec2(ax, ay);
+  f.d2 = Vec2(bx, by);
 }
 
-// Closest parameter on the 2D curve by safeguarded Newton from a warm start t.
-double closestParameter2(const Ctrl2& c, const Vec2& x, double t) {
-  const int m = static_cast<int>(c.rows());
-  for (int it = 0; it < 10; ++it) {
-    const Vec2 p = apply(c, CubicBSpline::basis(m, t, 0));
-    const Vec2 d = apply(c, CubicBSpline::basis(m, t, 1));
-    const Vec2 dd = apply(c, CubicBSpline::basis(m, t, 2));
-    const Vec2 r = p - x;
-    const double f = r.dot(d);
-    double df = d.squaredNorm() + r.dot(dd);
-    // Away from a minimum (df <= 0) fall back to a gradient step of Gauss-Newton length.
-    if (df <= 0.1 * d.squaredNorm()) df = d.squaredNorm();
+// Closest point on the 2D curve to x by safeguarded Newton from the warm start f.t; f is left
+// evaluated at the result.
+inline void closestFoot(const Ctrl2& c, const Vec2& x, Foot& f) {
+  evalFoot(c, f.t, f);
+  Foot g;
+  for (int it = 0; it < 12; ++it) {
+    const Vec2 r = f.P - x;
+    const double fp = r.dot(f.d1);
+    const double s2 = f.d1.squaredNorm();
+    double df = s2 + r.dot(f.d2);
+    // Away from a minimum (df small or negative) take a Gauss-Newton step instead.
+    if (df <= 0.1 * s2) df = s2;
     if (df <= 1e-300) break;
-    double tn = std::clamp(t - f / df, 0.0, 1.0);
+    double tn = std::clamp(f.t - fp / df, 0.0, 1.0);
+    if (std::abs(tn - f.t) < 1e-10) break;
+    const double dist0 = r.squaredNorm();
+    evalFoot(c, tn, g);
     // Keep the step a descent of the squared distance.
-    double dist0 = r.squaredNorm();
-    for (int h = 0; h < 6; ++h) {
-      const double dn = (apply(c, CubicBSpline::basis(m, tn, 0)) - x).squaredNorm();
-      if (dn <= dist0) break;
-      tn = 0.5 * (t + tn);
-    }
-    const bool done = std::abs(tn - t) < 1e-11;
-    t = tn;
+    for (int h = 0; h < 8 && (g.P - x).squaredNorm() > dist0; ++h) evalFoot(c, 0.5 * (f.t + g.t), g);
+    if ((g.P - x).squaredNorm() > dist0) break;
+    const bool done = std::abs(g.t - f.t) < 1e-9;
+    f = g;
     if (done) break;
   }
-  return t;
 }
 
-// Adds weight * (g . c - beta)^2 for one direction e at the basis b: g has the entries
-// b.w[i] * e (interleaved x, y), so the update touches the 8 x 8 block of the 4 control points.
-inline void addTerm(System& A, Rhs& rhs, const BasisWeights& b, const Vec2& e, double scale,
-                    double beta, double weight) {
-  Vec8 g;
+// Adds (w w^T) (x) E to the 8 x 8 block of the four control points of w (unknowns interleaved
+// x, y), and w_i * e to the right-hand side: the quadratic form of a term |E^(1/2) (P(c) - X)|^2.
+inline void addBlock(System& A, Rhs& rhs, int first, const double w[4],
+                     const Eigen::Matrix2d& E, const Vec2& e) {
+  const int o = 2 * first;
   for (int i = 0; i < 4; ++i) {
-    g[2 * i] = scale * b.w[i] * e.x();
-    g[2 * i + 1] = scale * b.w[i] * e.y();
+    for (int j = 0; j < 4; ++j) {
+      const double ww = w[i] * w[j];
+      A(o + 2 * i, o + 2 * j) += ww * E(0, 0);
+      A(o + 2 * i, o + 2 * j + 1) += ww * E(0, 1);
+      A(o + 2 * i + 1, o + 2 * j) += ww * E(1, 0);
+      A(o + 2 * i + 1, o + 2 * j + 1) += ww * E(1, 1);
+    }
+    rhs[o + 2 * i] += w[i] * e.x();
+    rhs[o + 2 * i + 1] += w[i] * e.y();
   }
-  const int o = 2 * b.first;
-  A.block<8, 8>(o, o).noalias() += (weight * g) * g.transpose();
-  rhs.segment<8>(o) += (weight * beta) * g;
 }
 
 // The planar data of a profile fit: points in the half-plane (radius, height) about their
@@ -141,8 +180,9 @@ ProfileFit fitProfile(const Line3& axis, const MatX3& points, const MatX3& norma
   for (const auto& x : h.X) cov += x * x.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   Vec2 dir = es.eigenvectors().col(1);
-  // Orient along increasing height, then increasing radius, so the result is deterministic.
-  if (dir.y() < -1e-12 || (std::abs(dir.y()) <= 1e-12 && dir.x() < 0)) dir = -dir;
+  // v runs away from the axis (the radius does not depend on the axis' sign, so the result
+  // follows rigid motions); a profile parallel to the axis runs along it.
+  if (std::abs(dir.x()) > 1e-3 ? dir.x() < 0 : dir.y() < 0) dir = -dir;
   double smin = std::numeric_limits<double>::infinity(), smax = -smin;
   for (const auto& x : h.X) {
     const double s = x.dot(dir);
@@ -180,74 +220,82 @@ ProfileFit fitProfile(const Line3& axis, const MatX3& points, const MatX3& norma
     for (int i = 0; i < m; ++i) ctrl.row(i) << c[2 * i], c[2 * i + 1];
     return true;
   };
+  auto resetSystem = [&]() {
+    A = options.ws * Smooth;
+    A.diagonal().array() += 1e-14 * (1.0 + extent * extent);
+    rhs.setZero();
+  };
 
-  // Start: point distance (Eq. 13 with the tangential term at full weight) at the projected
-  // parameters. With fewer points than control points the smoothness term keeps it defined.
-  A = options.ws * Smooth;
-  A.diagonal().array() += 1e-14 * (1.0 + extent * extent);
-  rhs.setZero();
+  // Start: point distance at the projected parameters. With fewer points than control points
+  // the smoothness term keeps the system definite.
+  std::vector<Foot> foot(n);
+  resetSystem();
+  const Eigen::Matrix2d wdI = options.wd * Eigen::Matrix2d::Identity();
   for (int k = 0; k < n; ++k) {
     const BasisWeights b = CubicBSpline::basis(m, t[k], 0);
-    addTerm(A, rhs, b, Vec2::UnitX(), 1.0, h.X[k].x(), options.wd);
-    addTerm(A, rhs, b, Vec2::UnitY(), 1.0, h.X[k].y(), options.wd);
+    addBlock(A, rhs, b.first, b.w.data(), wdI, options.wd * h.X[k]);
+    foot[k].t = t[k];
   }
   if (!solve()) {
-    for (int i = 0; i < m; ++i) ctrl.row(i) = (smin + extent * (i - 1.0) / (m - 3)) * dir.transpose();
+    for (int i = 0; i < m; ++i)
+      ctrl.row(i) = (smin + extent * (i - 1.0) / (m - 3)) * dir.transpose();
   }
 
-  auto meanSquaredDistance = [&]() {
+  // Closest points (warm-started) and the mean squared distance, delta_g.
+  auto updateFeet = [&]() {
     double sum = 0;
     for (int k = 0; k < n; ++k) {
-      t[k] = closestParameter2(ctrl, h.X[k], t[k]);
-      sum += (apply(ctrl, CubicBSpline::basis(m, t[k], 0)) - h.X[k]).squaredNorm();
+      closestFoot(ctrl, h.X[k], foot[k]);
+      sum += (foot[k].P - h.X[k]).squaredNorm();
     }
     return n > 0 ? sum / n : 0.0;
   };
 
-  double delta = meanSquaredDistance();
+  double delta = updateFeet();
   const double floorAbs = 1e-24 * (1.0 + extent * extent);
   int it = 0;
   for (; it < options.maxIterations && n > 0; ++it) {
-    A = options.ws * Smooth;
-    A.diagonal().array() += 1e-14 * (1.0 + extent * extent);
-    rhs.setZero();
+    resetSystem();
     for (int k = 0; k < n; ++k) {
-      const BasisWeights b0 = CubicBSpline::basis(m, t[k], 0);
-      const BasisWeights b1 = CubicBSpline::basis(m, t[k], 1);
-      const BasisWeights b2 = CubicBSpline::basis(m, t[k], 2);
-      const Vec2 P = apply(ctrl, b0), d1 = apply(ctrl, b1), d2 = apply(ctrl, b2);
+      const Foot& f = foot[k];
       const Vec2& X = h.X[k];
-      const double speed = d1.norm();
-      Vec2 T = speed > 0 ? Vec2(d1 / speed) : Vec2(dir);
+      const double speed = f.d1.norm();
+      const Vec2 T = speed > 0 ? Vec2(f.d1 / speed) : Vec2(dir);
       const Vec2 left(-T.y(), T.x());
-      const double kappa = speed > 0 ? (d1.x() * d2.y() - d1.y() * d2.x()) / (speed * speed * speed)
-                                     : 0.0;
+      const double kappa =
+          speed > 0 ? (f.d1.x() * f.d2.y() - f.d1.y() * f.d2.x()) / (speed * speed * speed) : 0.0;
       const Vec2 Nb = kappa >= 0 ? left : Vec2(-left);  // towards the centre of curvature
-      const double absK = std::abs(kappa);
-      const Vec2 D = X - P;
-      const bool beyondEnd = (t[k] <= 0.0 && D.dot(T) < 0) || (t[k] >= 1.0 && D.dot(T) > 0);
+      const Vec2 D = X - f.P;
+      const bool beyondEnd = (f.t <= 0.0 && D.dot(T) < 0) || (f.t >= 1.0 && D.dot(T) > 0);
       // Eq. 13 (Wang et al. 2006). The signed distance d is positive on the side of the centre
-      // of curvature. d < 0: the squared-distance approximation. 0 <= d (< rho, and beyond,
-      // where Eq. 13 has no case): the squared distance to the tangent line. Low curvature is
-      // the limit rho -> infinity of the first case (d / (d - rho) -> 0), written so that it
-      // needs no division by the curvature. A point beyond an end of the curve, whose closest
-      // point is the end point, keeps the full point distance so that the ends do not slide.
+      // of curvature. d < 0: the curvature-based squared distance. d >= 0 (below rho, and
+      // beyond the centre, where Eq. 13 has no case): the squared distance to the tangent line.
+      // Low curvature is the limit rho -> infinity of the first case (d / (d - rho) -> 0),
+      // written without dividing by the curvature. A point beyond an end of the curve, whose
+      // closest point is the end point, keeps the full point distance so the ends do not slide.
       double alphaT;
       if (beyondEnd) {
         alphaT = 1.0;
       } else {
-        const double d = D.dot(Nb);
+        const double d = D.dot(Nb), absK = std::abs(kappa);
         alphaT = d < 0 ? (-d * absK) / (1.0 - d * absK) : 0.0;
       }
-      if (alphaT > 0) addTerm(A, rhs, b0, T, 1.0, T.dot(X), options.wd * alphaT);
-      addTerm(A, rhs, b0, Nb, 1.0, Nb.dot(X), options.wd);
+      const Eigen::Matrix2d E =
+          options.wd * (alphaT * T * T.transpose() + Nb * Nb.transpose());
+      addBlock(A, rhs, f.first, f.w0, E, E * X);
       if (withNormals && speed > 0) {
-        // Eq. 5: (T_k . N_k)^2 with T_k = P'(t_k) lambda / |P'(t_k)|.
-        addTerm(A, rhs, b1, h.N[k], lambda / speed, 0.0, options.wn);
+        // Eq. 5 with T_k the unit tangent P'/|P'|, linearised at the current curve
+        // (Gauss-Newton): T_k . N_k ~ T.N + (N.left)(left.P') / |P'|, linear in the control
+        // points and blind to the speed along T, so a shorter tangent earns nothing.
+        const Vec2& N = h.N[k];
+        const Vec2 g = (lambda * N.dot(left) / speed) * left;
+        const double beta = lambda * T.dot(N);
+        addBlock(A, rhs, f.first, f.w1, options.wn * g * g.transpose(),
+                 (-options.wn * beta) * g);
       }
     }
     if (!solve()) break;
-    const double next = meanSquaredDistance();
+    const double next = updateFeet();
     const double change = std::abs(next - delta);
     delta = next;
     if (change <= options.tolerance * delta + floorAbs) {
@@ -270,6 +318,13 @@ ProfileFit fitProfile(const Line3& axis, const MatX3& points, const MatX3& norma
   fit.surface.profile = CubicBSpline(c3);
   fit.surface.angle0 = h.angleMin;
   fit.surface.angle1 = h.angleMax;
+  // du x dv is sweep * r * (right normal of the profile in the half-plane); reverse u where that
+  // disagrees with the given normals.
+  if (!h.N.empty()) {
+    double agree = 0;
+    for (int k = 0; k < n; ++k) agree += h.N[k].dot(Vec2(foot[k].d1.y(), -foot[k].d1.x()));
+    if (agree < 0) std::swap(fit.surface.angle0, fit.surface.angle1);
+  }
   return fit;
 }
 

@@ -33,13 +33,15 @@ struct ProfileFitOptions {
   double ws = 0.01;        ///< smoothness term (Eq. 6)
   int maxIterations = 20;  ///< outer iterations (closest points, then one linear solve)
   /// Stop when delta_g changes less than this (relative) from one iteration to the next.
-  double tolerance = 1e-6;
+  double tolerance = 1e-3;
 };
 
 /// Result of fitProfile.
 struct ProfileFit {
   /// The fitted surface of revolution: axis, planar profile (in a half-plane through the axis)
-  /// and the angle range covered by the points.
+  /// and the angle range covered by the points. v runs away from the axis (along it for a
+  /// profile parallel to the axis); u is oriented so that du x dv agrees with the given normals
+  /// on average (angle1 < angle0 where needed).
   RotationalPatch surface;
   /// delta_g: mean squared distance of the points to their closest points on the profile in the
   /// half-plane (units of the input, squared).
@@ -74,9 +76,11 @@ struct GeneralFitOptions {
   ProfileFitOptions profile;
   bool uniqueness = false;  ///< also compute the axis-uniqueness measure u (2 more fits)
   /// Lower bound on the smallest fitting error in u = largest / smallest (units of delta_g:
-  /// squared normalised units; 1e-10 is a distance of 1e-5 of the longest bounding-box edge),
-  /// so that u of an exact plane or sphere, where every error is at round-off level, is about 1.
-  double uniquenessFloor = 1e-10;
+  /// squared normalised units; 1e-8 is an RMS distance of 1e-4 of the longest bounding-box
+  /// edge). Exact fits are not exactly zero: the smoothness term (Eq. 6) pulls the profile's
+  /// ends in and leaves delta_g of about 1e-9 to 1e-8 on exact planes and spheres; below the floor
+  /// every fit counts as exact, so u of a plane or a sphere is about 1.
+  double uniquenessFloor = 1e-8;
 };
 
 /// Result of fitGeneral.

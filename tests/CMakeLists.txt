@@ -16,6 +16,7 @@ add_executable(geometry_tests
   geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/profile_fit_test.cpp
   geometry/rotational_patch_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples

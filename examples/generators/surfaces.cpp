@@ -154,6 +154,24 @@ SurfaceFn twistedTower(double radius, double height, double twist) {
   };
 }
 
+SurfaceFn eggCrate(double size, double amplitude, double periods) {
+  return [=](double u, double v) -> Vec3 {
+    return Vec3(size * u, size * v,
+                amplitude * std::sin(2 * M_PI * periods * u) * std::sin(2 * M_PI * periods * v));
+  };
+}
+
+SurfaceFn monkeySaddle(double size, double height) {
+  return [=](double u, double v) -> Vec3 {
+    const double x = 2 * u - 1, y = 2 * v - 1;
+    return Vec3(0.5 * size * x, 0.5 * size * y, height * (x * x * x - 3 * x * y * y));
+  };
+}
+
+SurfaceFn flatSheet(double size) {
+  return [=](double u, double v) -> Vec3 { return Vec3(size * u, 0.7 * size * v, 0.0); };
+}
+
 std::vector<std::string> exampleNames() {
   return {"revolution", "cylinder", "torus", "roof", "dome", "saddle", "tower", "canopy", "ring"};
 }

@@ -55,6 +55,13 @@ SurfaceFn waveRoof(double length = 12.0, double width = 8.0, double amplitude = 
 SurfaceFn skewedDome(double size = 10.0, double height = 3.0);
 SurfaceFn saddle(double size = 10.0, double height = 2.0);
 SurfaceFn twistedTower(double radius = 4.0, double height = 20.0, double twist = 1.0);
+/// Strongly non-rotational pieces (far from any rotational patch: delta_g, delta_b >> 0.0025):
+/// an egg crate z = A sin(2 pi k u) sin(2 pi k v) over a size x size square, and a monkey
+/// saddle z = h (x^3 - 3 x y^2) over [-1, 1]^2 scaled to size x size.
+SurfaceFn eggCrate(double size = 10.0, double amplitude = 2.5, double periods = 1.0);
+SurfaceFn monkeySaddle(double size = 10.0, double height = 3.0);
+/// A flat rectangle (size x 0.7 size) in the plane z = 0.
+SurfaceFn flatSheet(double size = 10.0);
 
 /// Names of the built-in surfaces for the CLI (`rotpatch example NAME`).
 std::vector<std::string> exampleNames();
