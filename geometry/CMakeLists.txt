@@ -3,6 +3,7 @@ add_library(rotpatch_geometry
   atomic_file.cpp
   axis_fit.cpp
   bspline.cpp
+  closest_point.cpp
   input_surface.cpp
   mesh_check.cpp
   mesh_io.cpp

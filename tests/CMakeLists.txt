@@ -15,11 +15,12 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 add_executable(geometry_tests
   geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
+  geometry/closest_point_test.cpp
   geometry/mesh_io_test.cpp
   geometry/profile_fit_test.cpp
   geometry/rotational_patch_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
   rotpatch_test_support)
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
