@@ -1,7 +1,9 @@
 # rotpatch::geometry — input, the rotational-patch model, fitting, field, layout, optimisation.
 add_library(rotpatch_geometry
   atomic_file.cpp
+  axis_fit.cpp
   bspline.cpp
+  closest_point.cpp
   global_optimization.cpp
   input_surface.cpp
   laplacian_smoothing.cpp
@@ -11,12 +13,12 @@ add_library(rotpatch_geometry
   pipeline.cpp
   polygon_soup.cpp
   post_process.cpp
+  profile_fit.cpp
   rotational_patch.cpp
   run_output.cpp
   run_statistics.cpp
   seam_snapping.cpp
   tessellation.cpp
-  triangle_distance.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)
 target_include_directories(rotpatch_geometry PUBLIC ${PROJECT_SOURCE_DIR})

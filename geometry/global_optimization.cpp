@@ -10,7 +10,7 @@
 #include <memory>
 #include <mutex>
 
-#include "geometry/triangle_distance.h"
+#include "geometry/closest_point.h"
 
 namespace rotpatch {
 
@@ -254,7 +254,35 @@ bool onBoundary(const PatchAssembly& as, int p, int side, double t) {
   return false;
 }
 
+// The target sets of the patches: their faces of the target surface (all of it for a patch
+// without faces) and their side polylines.
+struct TargetSets {
+  std::vector<TriangleSet> regions;
+  std::vector<std::array<Polyline, 4>> sides;
+};
+
+TargetSets makeTargetSets(const PatchAssembly& as) {
+  TargetSets ts;
+  for (int p = 0; p < as.numPatches(); ++p) {
+    const PatchTargets& tg = as.targets[p];
+    Eigen::Matrix<int, Eigen::Dynamic, 3> F;
+    if (tg.faces.empty()) {
+      F = as.target.faces;
+    } else {
+      F.resize(static_cast<Eigen::Index>(tg.faces.size()), 3);
+      for (size_t i = 0; i < tg.faces.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = as.target.faces.row(tg.faces[i]);
+    }
+    ts.regions.emplace_back(as.target.vertices, F);
+    std::array<Polyline, 4> sides;
+    for (int k = 0; k < 4; ++k)
+      if (tg.sides[k].rows() > 0) sides[k] = Polyline(tg.sides[k]);
+    ts.sides.push_back(std::move(sides));
+  }
+  return ts;
+}
+
 std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly& as,
+                                                             const TargetSets& ts,
                                                              const GlobalOptimizationOptions& o,
                                                              bool unitWeights) {
   const int np = as.numPatches();
@@ -289,31 +317,24 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
             k = 3;
             t = 1 - v;
           }
-          if (tg.sides[k].rows() > 0) {
-            Vec3 tau;
-            st.target = closestPointOnPolyline(x, tg.sides[k], &tau);
-            st.projector = Mat3::Identity() - tau * tau.transpose();
+          const Polyline& line = ts.sides[p][k];
+          if (line.numVertices() > 0) {
+            PolylineHit hit = line.nearest(x);
+            st.target = hit.point;
+            if (hit.segment >= 0) {
+              Vec3 tau = (line.vertices().row(hit.segment + 1) - line.vertices().row(hit.segment)).transpose();
+              if (tau.norm() > 0) {
+                tau.normalize();
+                st.projector = Mat3::Identity() - tau * tau.transpose();
+              }
+            }
           }
           boundary = onBoundary(as, p, k, t);
-        } else {
-          double best = std::numeric_limits<double>::infinity();
-          Vec3 faceNormal = Vec3::Zero();
-          auto consider = [&](int f) {
-            const Vec3 A = as.target.vertices.row(as.target.faces(f, 0)).transpose();
-            const Vec3 B = as.target.vertices.row(as.target.faces(f, 1)).transpose();
-            const Vec3 C = as.target.vertices.row(as.target.faces(f, 2)).transpose();
-            Vec3 q = closestPointOnTriangle(x, A, B, C);
-            double d = (q - x).squaredNorm();
-            if (d < best) {
-              best = d;
-              st.target = q;
-              faceNormal = (B - A).cross(C - A);
-            }
-          };
-          if (!tg.faces.empty())
-            for (int f : tg.faces) consider(f);
-          else
-            for (int f = 0; f < as.target.faces.rows(); ++f) consider(f);
+        } else if (!ts.regions[p].empty()) {
+          SurfaceHit hit = ts.regions[p].closest(x);
+          st.target = hit.point;
+          const Mat3 C = ts.regions[p].corners(hit.face);
+          const Vec3 faceNormal = (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
           // The normal of the distance: the face normal where the closest point is inside the
           // face, else the direction to it (an edge or a vertex).
           Vec3 d = x - st.target;
@@ -582,10 +603,11 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
         for (int i = 0; i <= o.nu; ++i) pts.push_back(p.point(static_cast<double>(i) / o.nu, static_cast<double>(j) / o.nv));
     return pts;
   };
+  const TargetSets sets = makeTargetSets(as);
   for (int it = 0; it < o.outerIterations; ++it) {
-    auto targets = closenessTargets(as, o, false);
+    auto targets = closenessTargets(as, sets, o, false);
     Variables V = variablesOf(as);
-    if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, o, true));
+    if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, sets, o, true));
     const std::vector<Vec3> before = samplePoints();
     auto iters = builder.solve(V, targets);
     if (!iters) return iters.status();
@@ -599,7 +621,7 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
   }
   if (o.planar) makeProfilesPlanar(as);
   Variables V = variablesOf(as);
-  rep.final = builder.run(nullptr, V, closenessTargets(as, o, true));
+  rep.final = builder.run(nullptr, V, closenessTargets(as, sets, o, true));
   rep.gapAfter = largestGap(as);
   return rep;
 }
@@ -608,7 +630,7 @@ template <int M>
 AssemblyEnergies energiesM(const PatchAssembly& as, const GlobalOptimizationOptions& o) {
   Builder<M> builder(as, o);
   Variables V = variablesOf(as);
-  return builder.run(nullptr, V, closenessTargets(as, o, true));
+  return builder.run(nullptr, V, closenessTargets(as, makeTargetSets(as), o, true));
 }
 
 Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o, int& m) {

@@ -8,7 +8,7 @@
 #include <numeric>
 #include <queue>
 
-#include "geometry/triangle_distance.h"
+#include "geometry/closest_point.h"
 
 namespace rotpatch {
 
@@ -38,74 +38,6 @@ void addStage(std::vector<std::pair<std::string, double>>& stages, const std::st
   stages.emplace_back(name, seconds);
 }
 
-// A bounding-box hierarchy over triangles for closest-point queries.
-struct TriangleTree {
-  struct Node {
-    Eigen::AlignedBox3d box;
-    int left = -1, right = -1;  // children, or -1
-    int begin = 0, end = 0;     // triangle range in order (leaves)
-  };
-  MatX3 V;
-  std::vector<std::array<int, 3>> F;
-  std::vector<int> order;
-  std::vector<Node> nodes;
-
-  Eigen::AlignedBox3d boxOf(int t) const {
-    Eigen::AlignedBox3d b;
-    for (int k = 0; k < 3; ++k) b.extend(V.row(F[t][k]).transpose());
-    return b;
-  }
-  int build(int begin, int end) {
-    Node n;
-    n.begin = begin;
-    n.end = end;
-    for (int i = begin; i < end; ++i) n.box.extend(boxOf(order[i]));
-    const int id = static_cast<int>(nodes.size());
-    nodes.push_back(n);
-    if (end - begin > 8) {
-      int axis;
-      n.box.sizes().maxCoeff(&axis);
-      const int mid = (begin + end) / 2;
-      std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                       [&](int a, int b) { return boxOf(a).center()[axis] < boxOf(b).center()[axis]; });
-      const int l = build(begin, mid);
-      const int r = build(mid, end);
-      nodes[id].left = l;
-      nodes[id].right = r;
-    }
-    return id;
-  }
-  Vec3 closest(const Vec3& p) const {
-    double best = std::numeric_limits<double>::infinity();
-    Vec3 bestP = p;
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    queue.push({nodes[0].box.squaredExteriorDistance(p), 0});
-    while (!queue.empty()) {
-      auto [d, id] = queue.top();
-      queue.pop();
-      if (d >= best) break;
-      const Node& n = nodes[id];
-      if (n.left < 0) {
-        for (int i = n.begin; i < n.end; ++i) {
-          const auto& t = F[order[i]];
-          Vec3 q = closestPointOnTriangle(p, V.row(t[0]).transpose(), V.row(t[1]).transpose(),
-                                          V.row(t[2]).transpose());
-          double dq = (q - p).squaredNorm();
-          if (dq < best) {
-            best = dq;
-            bestP = q;
-          }
-        }
-      } else {
-        queue.push({nodes[n.left].box.squaredExteriorDistance(p), n.left});
-        queue.push({nodes[n.right].box.squaredExteriorDistance(p), n.right});
-      }
-    }
-    return bestP;
-  }
-};
-
 bool splitSidesChanged(const SideCounts& a, const SideCounts& b) {
   for (size_t p = 0; p < a.count.size(); ++p)
     for (int k = 0; k < 4; ++k)
@@ -121,21 +53,6 @@ bool hasSplitSides(const SideCounts& c) {
 }
 
 }  // namespace
-
-ClosestPointFn closestPointOn(const TriMesh& mesh) {
-  auto tree = std::make_shared<TriangleTree>();
-  tree->V = vertexMatrix(mesh);
-  for (auto f : mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
-    tree->F.push_back(t);
-  }
-  tree->order.resize(tree->F.size());
-  std::iota(tree->order.begin(), tree->order.end(), 0);
-  if (!tree->F.empty()) tree->build(0, static_cast<int>(tree->F.size()));
-  return [tree](const Vec3& p) { return tree->nodes.empty() ? p : tree->closest(p); };
-}
 
 double defaultEdgeLength(const TriMesh& mesh, int targetFaces) {
   double area = 0.0;
@@ -242,7 +159,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   st.Ec = res.optimization.final.Ec;
   st.Eg = res.optimization.final.Eg;
   st.En = res.optimization.final.En;
-  deviationStats(res.mesh, closestPointOn(input.mesh), diag, st);
+  const TriangleSet inputSet(input.mesh);
+  deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   addStage(stages, "statistics", sw.lap());
   st.stages = std::move(stages);

@@ -75,8 +75,4 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
 void retargetToMesh(PatchAssembly& assembly, const QuadMesh& mesh,
                     const std::vector<PatchGrid>& grids);
 
-/// Closest points on a triangle mesh (normalised units), brute force over a bounding-box
-/// hierarchy; used for the deviation statistics.
-ClosestPointFn closestPointOn(const TriMesh& mesh);
-
 }  // namespace rotpatch

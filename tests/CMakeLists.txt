@@ -13,14 +13,17 @@ target_compile_definitions(rotpatch_test_support INTERFACE
 target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_executable(geometry_tests
+  geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
+  geometry/closest_point_test.cpp
   geometry/global_optimization_test.cpp
   geometry/mesh_io_test.cpp
   geometry/post_process_test.cpp
+  geometry/profile_fit_test.cpp
   geometry/rotational_patch_test.cpp
   geometry/tessellation_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
   rotpatch_test_support)
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,5 @@
 #include "geometry/global_optimization.h"
-#include "geometry/pipeline.h"
+#include "geometry/closest_point.h"
 
 #include <gtest/gtest.h>
 
@@ -27,13 +27,13 @@ void perturb(PatchAssembly& as, double sigma, unsigned seed) {
 
 // Largest distance of the patches (a 9 x 9 grid each) from the input mesh.
 double distanceToMesh(const PatchAssembly& as, const TriMesh& mesh) {
-  auto closest = closestPointOn(mesh);
+  const TriangleSet set(mesh);
   double d = 0.0;
   for (const auto& p : as.patches)
     for (int i = 0; i <= 8; ++i)
       for (int j = 0; j <= 8; ++j) {
         Vec3 x = p.point(i / 8.0, j / 8.0);
-        d = std::max(d, (closest(x) - x).norm());
+        d = std::max(d, (set.closest(x).point - x).norm());
       }
   return d;
 }
