@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 #include <ceres/sphere_manifold.h>
+#include <glog/logging.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -85,6 +86,18 @@ void normalize3(T v[3]) {
   using std::sqrt;
   const T n = sqrt(dot3(v, v) + T(1e-300));
   for (int k = 0; k < 3; ++k) v[k] /= n;
+}
+
+// Ceres reports through glog; the library prints nothing (failures come back as a Status).
+void quietLogging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("rotpatch");
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    FLAGS_logtostderr = false;
+    FLAGS_alsologtostderr = false;
+    FLAGS_stderrthreshold = google::GLOG_FATAL;
+  });
 }
 
 // One patch in a residual: which blocks (a primary) and whether mirrored.
@@ -562,6 +575,7 @@ struct Builder {
   }
 
   Result<int> solve(Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
+    quietLogging();
     ceres::Problem::Options po;
     ceres::Problem problem(po);
     run(&problem, V, targets);

@@ -170,4 +170,20 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   return res;
 }
 
+Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayout& layout,
+                                     const PipelineOptions& options,
+                                     std::vector<std::pair<std::string, double>> stages,
+                                     const AssemblySymmetry& symmetry) {
+  Stopwatch sw;
+  auto as = assemblyFromLayout(layout);
+  if (!as) return as.status();
+  if (symmetry.enabled) {
+    if (static_cast<int>(symmetry.mirrorOf.size()) != as->numPatches())
+      return Status::internal("run: the symmetry does not match the layout");
+    as->symmetry = symmetry;
+  }
+  addStage(stages, "replacement", sw.lap());
+  return runFromAssembly(input, std::move(as.value()), options, std::move(stages));
+}
+
 }  // namespace rotpatch

@@ -70,6 +70,14 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
                                        const PipelineOptions& options,
                                        std::vector<std::pair<std::string, double>> stages = {});
 
+/// The same from a segmentation: patch replacement by the layout's best-fit patches
+/// (assemblyFromLayout), then runFromAssembly. `symmetry`, if enabled, says which patches are
+/// mirror images (see symmetry.h).
+Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayout& layout,
+                                     const PipelineOptions& options,
+                                     std::vector<std::pair<std::string, double>> stages = {},
+                                     const AssemblySymmetry& symmetry = {});
+
 /// Makes the smoothed mesh the target of the next round (Section 4.1, iterative strategy): the
 /// triangulated mesh, each patch's faces, corners and side polylines taken from it.
 void retargetToMesh(PatchAssembly& assembly, const QuadMesh& mesh,
