@@ -18,6 +18,7 @@ add_executable(geometry_tests
   geometry/closest_point_test.cpp
   geometry/global_optimization_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/patch_assembly_test.cpp
   geometry/pipeline_test.cpp
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
