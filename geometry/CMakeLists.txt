@@ -18,6 +18,7 @@ add_library(rotpatch_geometry
   run_output.cpp
   run_statistics.cpp
   seam_snapping.cpp
+  symmetry.cpp
   tessellation.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)

@@ -14,13 +14,10 @@
 #include "geometry/run_statistics.h"
 #include "geometry/seam_snapping.h"
 #include "geometry/status.h"
+#include "geometry/symmetry.h"
 #include "geometry/tessellation.h"
 
 namespace rotpatch {
-
-/// How mirror symmetry is chosen (Section 4.1): none, detected, or about the plane through the
-/// bounding-box centre orthogonal to x, y or z (input coordinates).
-enum class SymmetryMode { kNone, kAuto, kX, kY, kZ };
 
 /// Options of the run (`rotpatch run`).
 struct PipelineOptions {

@@ -23,6 +23,7 @@ add_executable(geometry_tests
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
   geometry/rotational_patch_test.cpp
+  geometry/symmetry_test.cpp
   geometry/tessellation_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
