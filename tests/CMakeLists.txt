@@ -13,6 +13,7 @@ target_compile_definitions(rotpatch_test_support INTERFACE
 target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_executable(geometry_tests
+  examples/c1_sweep_test.cpp
   geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp

@@ -155,4 +155,116 @@ C1Sweep c1Ring() {
   return makeC1Sweep(s, prof);
 }
 
+namespace {
+
+// Walks a spatial arc spline: calls visit(patch, arc length) per arc; returns the final frame.
+struct Frame3 {
+  Vec3 p, t, n;  // point, tangent, principal normal of the current arc
+  Mat3 total = Mat3::Identity();  // rotation part of the transport so far
+};
+
+template <class Visit>
+Frame3 walkSpline(const ArcSpline3Spec& s, Visit visit) {
+  ROTPATCH_ASSERT(!s.pieces.empty(), "an arc spline needs at least one arc");
+  ROTPATCH_ASSERT(std::abs(s.tangent.norm() - 1) < 1e-12 && std::abs(s.normal.norm() - 1) < 1e-12 &&
+                      std::abs(s.tangent.dot(s.normal)) < 1e-12,
+                  "the spline's start frame must be orthonormal");
+  Frame3 f{s.start, s.tangent, s.normal};
+  for (const ArcPiece3& a : s.pieces) {
+    ROTPATCH_ASSERT(a.curvature > 0 && a.length > 0, "arcs need positive curvature and length");
+    f.n = rotationAbout(f.t, a.bank) * f.n;
+    const Vec3 axis = f.t.cross(f.n).normalized();
+    const Vec3 center = f.p + f.n / a.curvature;
+    const double angle = a.curvature * a.length;
+    const Mat3 R = rotationAbout(axis, angle);
+    visit(center, axis, angle, R, a.length);
+    f.p = center + R * (f.p - center);
+    f.t = R * f.t;
+    f.n = R * f.n;
+    f.total = R * f.total;
+  }
+  return f;
+}
+
+}  // namespace
+
+C1Sweep makeC1Sweep3(const ArcSpline3Spec& spline, const Eigen::MatrixX2d& profile2d) {
+  C1Sweep sweep;
+  sweep.closed = spline.closed;
+  const Vec3 b = spline.tangent.cross(spline.normal);
+  MatX3 ctrl(profile2d.rows(), 3);
+  for (int i = 0; i < profile2d.rows(); ++i)
+    ctrl.row(i) = (spline.start + profile2d(i, 0) * spline.normal + profile2d(i, 1) * b).transpose();
+  Frame3 end = walkSpline(spline, [&](const Vec3& c, const Vec3& axis, double angle, const Mat3& R,
+                                      double length) {
+    RotationalPatch patch;
+    patch.axisPoint = c;
+    patch.axisDir = axis;
+    patch.profile = CubicBSpline(ctrl);
+    patch.angle0 = 0;
+    patch.angle1 = angle;
+    sweep.patches.push_back(patch);
+    sweep.arcLengths.push_back(length);
+    for (int i = 0; i < ctrl.rows(); ++i) ctrl.row(i) = (c + R * (ctrl.row(i).transpose() - c)).transpose();
+  });
+  if (spline.closed) {
+    const double psi = arcSplineHolonomy(spline);
+    ROTPATCH_ASSERT(std::abs(psi) < 1e-9,
+                    "a closed spatial arc spline with non-zero holonomy gives no closed sweep of "
+                    "rotational patches");
+  }
+  (void)end;
+  return sweep;
+}
+
+double arcSplineHolonomy(const ArcSpline3Spec& s) {
+  Frame3 f = walkSpline(s, [](const Vec3&, const Vec3&, double, const Mat3&, double) {});
+  const double scale = 1.0 + s.start.norm();
+  ROTPATCH_ASSERT((f.p - s.start).norm() < 1e-9 * scale && (f.t - s.tangent).norm() < 1e-9,
+                  "the arc spline does not close");
+  const Vec3 N = f.total * s.normal;
+  const Vec3 b = s.tangent.cross(s.normal);
+  return std::atan2(N.dot(b), N.dot(s.normal));
+}
+
+ArcSpline3Spec saddleRingSpline() {
+  // Tangent indicatrix through T_k = (cos k pi/2, sin k pi/2, (-1)^k h) / |.|; arc k turns the
+  // tangent from T_k to T_{k+1} along a great circle.
+  const double h = 0.45, kappa = 1.0 / 6.0;
+  std::array<Vec3, 4> T;
+  for (int k = 0; k < 4; ++k)
+    T[k] = Vec3(std::cos(k * M_PI / 2), std::sin(k * M_PI / 2), (k % 2 == 0 ? 1 : -1) * h).normalized();
+  ArcSpline3Spec s;
+  s.tangent = T[0];
+  Vec3 prevEndNormal;
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 t0 = T[k], t1 = T[(k + 1) % 4];
+    const Vec3 axis = t0.cross(t1).normalized();
+    const double phi = std::acos(std::clamp(t0.dot(t1), -1.0, 1.0));
+    const Vec3 nStart = axis.cross(t0);
+    double bank = 0.0;
+    if (k == 0) {
+      s.normal = nStart;
+    } else {
+      bank = std::atan2(prevEndNormal.cross(nStart).dot(t0), prevEndNormal.dot(nStart));
+    }
+    prevEndNormal = axis.cross(t1);
+    s.pieces.push_back({kappa, phi / kappa, bank});
+  }
+  s.start = Vec3::Zero();
+  s.closed = true;
+  return s;
+}
+
+C1Sweep c1SaddleRing() {
+  // A gently arched band, 4 wide, in the normal plane (column 0 along the principal normal,
+  // towards the arcs' centres; column 1 across).
+  Eigen::MatrixX2d prof(4, 2);
+  prof << 0.3, -2.6,  //
+      -0.4, -1.0,     //
+      -0.4, 1.0,      //
+      0.3, 2.6;
+  return makeC1Sweep3(saddleRingSpline(), prof);
+}
+
 }  // namespace rotpatch::examples

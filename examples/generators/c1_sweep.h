@@ -50,6 +50,48 @@ struct C1Sweep {
 /// normal plane at the spline's start: column 0 along the left normal, column 1 along +z (#m x 2).
 C1Sweep makeC1Sweep(const ArcSplineSpec& spline, const Eigen::MatrixX2d& profile2d);
 
+/// One arc of a spatial arc spline: curvature (> 0), length, and `bank`, the angle (radians,
+/// right-handed about the tangent) by which its osculating plane is turned from the previous
+/// arc's at the junction (for the first arc: from the spline's initial normal).
+struct ArcPiece3 {
+  double curvature;
+  double length;
+  double bank = 0.0;
+};
+
+/// A spatial (non-planar) arc spline: tangent circular arcs in different planes.
+struct ArcSpline3Spec {
+  Vec3 start = Vec3::Zero();
+  Vec3 tangent = Vec3::UnitX();  ///< unit
+  Vec3 normal = Vec3::UnitY();   ///< unit, orthogonal to tangent
+  std::vector<ArcPiece3> pieces;
+  bool closed = false;
+};
+
+/// Sweeps a planar profile along a spatial arc spline with the rotation-minimising frame
+/// (Wang et al. 2008). On a circular arc the rotation-minimising frame is the rotation about the
+/// arc's axis, so each arc gives one exact rotational patch; at a junction the profile goes on
+/// unchanged. The profile is given in the normal plane at the start (#m x 2: column 0 along
+/// `normal`, column 1 along tangent x normal), which makes the sweep C1 across every seam. A
+/// closed spline brings the frame back turned about the tangent by its holonomy angle; the sweep
+/// then closes only if that angle is 0 (mod 2 pi): the twist cannot be nulled without leaving
+/// the rotational form (a linear twist is not a rotation about the arcs' axes), so the generator
+/// asserts that it vanishes (planar closed splines, and symmetric ones such as c1SaddleRing).
+/// The planar specs of makeC1Sweep give the same patches.
+C1Sweep makeC1Sweep3(const ArcSpline3Spec& spline, const Eigen::MatrixX2d& profile2d);
+
+/// The holonomy of a closed spatial arc spline: the angle (radians, in (-pi, pi], right-handed
+/// about the start tangent) by which the rotation-minimising frame comes back turned. Asserts
+/// that the spline closes (position and tangent).
+double arcSplineHolonomy(const ArcSpline3Spec& spline);
+
+/// A closed non-planar band over four arcs in four planes whose tangent indicatrix has the
+/// symmetry of a rotation by 90 degrees combined with a reflection, so that the spline closes
+/// and its holonomy vanishes (a saddle-shaped ring, like the twisted ring of Fig. 22).
+C1Sweep c1SaddleRing();
+/// Its spline.
+ArcSpline3Spec saddleRingSpline();
+
 /// An open canopy over an S-shaped spline of three arcs (radii 8, 6 and 9) with an arched
 /// profile about 6.5 wide and 3 high.
 C1Sweep c1Canopy();

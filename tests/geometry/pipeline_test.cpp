@@ -30,13 +30,14 @@ double inputDiscretisationError(const testing::C1LayoutCase& c) {
 // Item 8: on exact C1 assemblies, n_t <= 2% of n_f and the optimised patches' largest gap below
 // 1e-3 of the diagonal; rows congruent; one seamless mesh.
 TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
-  for (bool closed : {false, true})
+  const std::vector<std::pair<std::string, examples::C1Sweep>> sweeps = {
+      {"canopy", examples::c1Canopy()}, {"ring", examples::c1Ring()}, {"saddle ring", examples::c1SaddleRing()}};
+  for (const auto& [name, sweep] : sweeps)
     for (int columns : {60, 120})
       for (unsigned motion : {3u, 8u}) {
-        SCOPED_TRACE(std::string(closed ? "ring " : "canopy ") + std::to_string(columns) + " " +
-                     std::to_string(motion));
-        auto c = testing::makeC1LayoutCase(closed ? examples::c1Ring() : examples::c1Canopy(),
-                                           columns, columns / 3, 2, motion, 0.003);
+        const bool closed = sweep.closed;
+        SCOPED_TRACE(name + " " + std::to_string(columns) + " " + std::to_string(motion));
+        auto c = testing::makeC1LayoutCase(sweep, columns, columns / 3, 2, motion, 0.003);
         auto r = runFromLayout(c.input, c.layout, PipelineOptions{});
         ASSERT_TRUE(r.isOk()) << r.status().message();
         const RunStatistics& s = r->stats;
