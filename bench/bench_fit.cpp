@@ -8,13 +8,16 @@
 #include <cstdio>
 #include <cmath>
 #include <deque>
+#include <string>
 #include <vector>
 
 #include "examples/generators/sampling.h"
 #include "examples/generators/surfaces.h"
 #include "geometry/normalization.h"
 #include "geometry/polygon_soup.h"
+#include "geometry/patch_fit.h"
 #include "geometry/profile_fit.h"
+#include "examples/generators/quad_region.h"
 
 using namespace rotpatch;
 
@@ -117,9 +120,50 @@ void benchDeltaG() {
   if (sink == 12345.678) std::printf("%f\n", sink);
 }
 
+void benchDeltaB() {
+  // 500-vertex quad regions (a 21 x 22 jittered grid of 506 vertices): exact rotational patches
+  // (planar and 3D 4-point profiles) and free-form pieces, each after a rigid motion.
+  std::vector<std::pair<std::string, examples::SurfaceFn>> pieces;
+  const RotationalPatch planar = examples::bsplinePatch(false), spatial = examples::bsplinePatch(true);
+  pieces.push_back({"exact planar-profile patch", [planar](double u, double v) { return planar.point(u, v); }});
+  pieces.push_back({"exact 3D-profile patch", [spatial](double u, double v) { return spatial.point(u, v); }});
+  pieces.push_back({"wave roof piece", examples::waveRoof()});
+  pieces.push_back({"egg crate piece", examples::eggCrate()});
+  for (const auto& [name, f] : pieces) {
+    std::vector<QuadRegion> regions;
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      examples::GridOptions g;
+      g.nu = 21;
+      g.nv = 22;
+      g.seed = seed;
+      QuadRegion q = examples::sampleQuadRegion(f, g);
+      examples::applyMotion(q, examples::randomRigidMotion(seed));
+      std::vector<Vec3> pts;
+      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i) pts.push_back(q.vertices.row(i).transpose());
+      const Normalization n = Normalization::fromPoints(pts);
+      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i) q.vertices.row(i) = n.toNormalized(pts[i]).transpose();
+      regions.push_back(std::move(q));
+    }
+    std::vector<double> times;
+    double db = 0;
+    for (int run = 0; run < 3; ++run)
+      for (const auto& q : regions) {
+        const double t0 = Clock::now();
+        const auto r = fitPatch(q);
+        times.push_back(Clock::now() - t0);
+        if (r.isOk()) db = std::max(db, r->deltaB);
+      }
+    std::printf("delta_b, %s (%d vertices, %d faces, both orientations): median %.2f ms/fit "
+                "(%.0f fits/s), largest delta_b %.2e\n",
+                name.c_str(), static_cast<int>(regions[0].vertices.rows()),
+                static_cast<int>(regions[0].faces.rows()), 1e3 * median(times), 1.0 / median(times), db);
+  }
+}
+
 }  // namespace
 
 int main() {
   benchDeltaG();
+  benchDeltaB();
   return 0;
 }

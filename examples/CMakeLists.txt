@@ -2,6 +2,7 @@
 # built-in examples and the benchmarks).
 add_library(rotpatch_examples
   generators/c1_sweep.cpp
+  generators/quad_region.cpp
   generators/sampling.cpp
   generators/surfaces.cpp
 )

@@ -3,10 +3,12 @@ add_library(rotpatch_geometry
   atomic_file.cpp
   axis_fit.cpp
   bspline.cpp
+  ceres_support.cpp
   closest_point.cpp
   input_surface.cpp
   mesh_check.cpp
   mesh_io.cpp
+  patch_fit.cpp
   polygon_soup.cpp
   profile_fit.cpp
   rotational_patch.cpp

@@ -17,6 +17,7 @@ add_executable(geometry_tests
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/patch_fit_test.cpp
   geometry/profile_fit_test.cpp
   geometry/rotational_patch_test.cpp
 )

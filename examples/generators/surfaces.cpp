@@ -168,6 +168,13 @@ SurfaceFn monkeySaddle(double size, double height) {
   };
 }
 
+SurfaceFn twistedRibbon(double length, double width, double twist) {
+  return [=](double u, double v) -> Vec3 {
+    const double t = twist * (u - 0.5), w = width * (v - 0.5);
+    return Vec3(length * u, w * std::cos(t), w * std::sin(t));
+  };
+}
+
 SurfaceFn flatSheet(double size) {
   return [=](double u, double v) -> Vec3 { return Vec3(size * u, 0.7 * size * v, 0.0); };
 }

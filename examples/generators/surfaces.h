@@ -2,6 +2,7 @@
 // Exact test surfaces: surfaces of revolution with known axes, and free-form surfaces with no
 // rotational symmetry. All in model units of about 1 to 10; apply a RigidMotion for tests.
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -60,6 +61,9 @@ SurfaceFn twistedTower(double radius = 4.0, double height = 20.0, double twist =
 /// saddle z = h (x^3 - 3 x y^2) over [-1, 1]^2 scaled to size x size.
 SurfaceFn eggCrate(double size = 10.0, double amplitude = 2.5, double periods = 1.0);
 SurfaceFn monkeySaddle(double size = 10.0, double height = 3.0);
+/// A ribbon (length x width) twisted by `twist` radians about its centre line (a helicoid
+/// piece): its cross-sections turn along it, which no rotational patch follows.
+SurfaceFn twistedRibbon(double length = 10.0, double width = 6.0, double twist = 1.5 * M_PI);
 /// A flat rectangle (size x 0.7 size) in the plane z = 0.
 SurfaceFn flatSheet(double size = 10.0);
 

@@ -122,7 +122,8 @@ TEST(ProfileFit, UniquenessIsLargeOnCylindersAndSmallOnSpheresAndPlanes) {
 
 TEST(ProfileFit, FreeFormPiecesAreFarFromRotational) {
   const std::vector<std::pair<std::string, examples::SurfaceFn>> pieces = {
-      {"egg_crate", examples::eggCrate()}, {"monkey_saddle", examples::monkeySaddle()}};
+      {"egg_crate", examples::eggCrate()},
+      {"monkey_saddle", examples::monkeySaddle()}};
   for (const auto& [name, f] : pieces) {
     const double dg = fitCase(freeFormCase(name, f, 3000)).deltaG;
     SCOPED_TRACE(name + ": delta_g " + std::to_string(dg));
