@@ -17,6 +17,7 @@
 #include "geometry/polygon_soup.h"
 #include "geometry/patch_fit.h"
 #include "geometry/profile_fit.h"
+#include "geometry/remesh.h"
 #include "examples/generators/quad_region.h"
 
 using namespace rotpatch;
@@ -160,10 +161,37 @@ void benchDeltaB() {
   }
 }
 
+void benchRemesh() {
+  // A 100,000-triangle irregular mesh of a surface of revolution (224 x 224 cells), normalised,
+  // remeshed to the default target (about 7,000 triangles).
+  examples::GridOptions g;
+  g.nu = g.nv = 224;
+  const TriMesh input = normalisedMesh(examples::sampleSurface(examples::planarProfileSurface().fn(), g));
+  std::vector<double> times;
+  RemeshReport rep;
+  for (int run = 0; run < 3; ++run) {
+    TriMesh m = input;
+    RemeshOptions o;
+    o.measureHausdorff = false;
+    const double t0 = Clock::now();
+    remesh(m, o, &rep);
+    times.push_back(Clock::now() - t0);
+  }
+  TriMesh m = input;
+  const double t0 = Clock::now();
+  remesh(m, {}, &rep);
+  const double withHausdorff = Clock::now() - t0;
+  std::printf("remesh, %d triangles -> %d triangles (target edge %.4f): median %.2f s; with the "
+              "Hausdorff distance (%.2e in / %.2e out, normalised units) %.2f s\n",
+              rep.inputTriangles, rep.outputTriangles, rep.targetEdgeLength, median(times),
+              rep.hausdorffInputToOutput, rep.hausdorffOutputToInput, withHausdorff);
+}
+
 }  // namespace
 
 int main() {
   benchDeltaG();
   benchDeltaB();
+  benchRemesh();
   return 0;
 }

@@ -11,6 +11,7 @@ add_library(rotpatch_geometry
   patch_fit.cpp
   polygon_soup.cpp
   profile_fit.cpp
+  remesh.cpp
   rotational_patch.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)

@@ -19,6 +19,7 @@ add_executable(geometry_tests
   geometry/mesh_io_test.cpp
   geometry/patch_fit_test.cpp
   geometry/profile_fit_test.cpp
+  geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
