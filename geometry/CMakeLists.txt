@@ -3,6 +3,7 @@ add_library(rotpatch_geometry
   atomic_file.cpp
   axis_fit.cpp
   bspline.cpp
+  ceres_support.cpp
   closest_point.cpp
   global_optimization.cpp
   input_surface.cpp
@@ -10,10 +11,12 @@ add_library(rotpatch_geometry
   mesh_check.cpp
   mesh_io.cpp
   patch_assembly.cpp
+  patch_fit.cpp
   pipeline.cpp
   polygon_soup.cpp
   post_process.cpp
   profile_fit.cpp
+  remesh.cpp
   rotational_patch.cpp
   run_output.cpp
   run_statistics.cpp

@@ -20,9 +20,11 @@ add_executable(geometry_tests
   geometry/global_optimization_test.cpp
   geometry/mesh_io_test.cpp
   geometry/patch_assembly_test.cpp
+  geometry/patch_fit_test.cpp
   geometry/pipeline_test.cpp
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
+  geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
   geometry/symmetry_test.cpp
   geometry/tessellation_test.cpp
