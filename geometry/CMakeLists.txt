@@ -2,9 +2,11 @@
 add_library(rotpatch_geometry
   atomic_file.cpp
   bspline.cpp
+  cross_field.cpp
   input_surface.cpp
   mesh_check.cpp
   mesh_io.cpp
+  path_tracer.cpp
   polygon_soup.cpp
   rotational_patch.cpp
 )

@@ -25,11 +25,14 @@ struct LayoutPatch {
 };
 
 /// A singularity of the cross-field: the face it lies in and its index in quarter turns
-/// (+1: valence 3, -1: valence 5).
+/// (+1: valence 3, -1: valence 5). The face-based field of cross_field.h has its singularities
+/// at vertices: `vertex` is that vertex of the mesh the field was computed on (-1 if unknown),
+/// `face` one of its faces and `position` the vertex position.
 struct Singularity {
   int face = -1;
   int index = 0;
   Vec3 position = Vec3::Zero();
+  int vertex = -1;  ///< added by segmentation (additive): the singular vertex
 };
 
 /// The layout over the surface, in normalised units.
