@@ -4,6 +4,7 @@ add_library(rotpatch_geometry
   bspline.cpp
   cross_field.cpp
   input_surface.cpp
+  layout_topology.cpp
   mesh_check.cpp
   mesh_io.cpp
   path_tracer.cpp

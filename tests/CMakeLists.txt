@@ -15,6 +15,7 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 add_executable(geometry_tests
   geometry/bspline_test.cpp
   geometry/cross_field_test.cpp
+  geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
   geometry/path_tracer_test.cpp
   geometry/rotational_patch_test.cpp
