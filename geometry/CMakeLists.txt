@@ -7,13 +7,15 @@ add_library(rotpatch_geometry
   layout_topology.cpp
   mesh_check.cpp
   mesh_io.cpp
+  patch_parameterization.cpp
   path_tracer.cpp
   polygon_soup.cpp
+  quad_subdivision.cpp
   rotational_patch.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)
 target_include_directories(rotpatch_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotpatch_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE CGAL::CGAL Ceres::ceres TBB::tbb)
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support Ceres::ceres TBB::tbb)
 rotpatch_warnings(rotpatch_geometry)

@@ -162,7 +162,8 @@ LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeC
       for (auto h : mesh.fh_range(fh)) {
         int w = wedges.find(h.idx());
         wedgeAngle[w] += cornerAngle[h.idx()];
-        wedgeNormal[w] += cornerAngle[h.idx()] * n;
+        auto it = wedgeNormal.try_emplace(w, Vec3::Zero()).first;  // Eigen does not zero on []
+        it->second += cornerAngle[h.idx()] * n;
       }
     }
     // Boundary halfedges: start wedge -> (halfedge, end wedge).

@@ -18,6 +18,7 @@ add_executable(geometry_tests
   geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
   geometry/path_tracer_test.cpp
+  geometry/quad_subdivision_test.cpp
   geometry/rotational_patch_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
