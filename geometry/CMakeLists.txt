@@ -1,7 +1,9 @@
 # rotpatch::geometry — input, the rotational-patch model, fitting, field, layout, optimisation.
 add_library(rotpatch_geometry
   atomic_file.cpp
+  axis_fit.cpp
   bspline.cpp
+  closest_point.cpp
   cross_field.cpp
   input_surface.cpp
   layout_topology.cpp
@@ -10,6 +12,7 @@ add_library(rotpatch_geometry
   patch_parameterization.cpp
   path_tracer.cpp
   polygon_soup.cpp
+  profile_fit.cpp
   quad_subdivision.cpp
   rotational_patch.cpp
 )
