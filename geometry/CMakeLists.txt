@@ -5,6 +5,7 @@ add_library(rotpatch_geometry
   bspline.cpp
   closest_point.cpp
   cross_field.cpp
+  face_directions.cpp
   input_surface.cpp
   layout_topology.cpp
   mesh_check.cpp

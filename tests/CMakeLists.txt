@@ -17,6 +17,7 @@ add_executable(geometry_tests
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
   geometry/cross_field_test.cpp
+  geometry/face_directions_test.cpp
   geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
   geometry/path_tracer_test.cpp
