@@ -3,23 +3,31 @@ add_library(rotpatch_geometry
   atomic_file.cpp
   axis_fit.cpp
   bspline.cpp
+  candidate_paths.cpp
   closest_point.cpp
   cross_field.cpp
   face_directions.cpp
   input_surface.cpp
+  layout_construction.cpp
+  layout_io.cpp
+  layout_simplification.cpp
+  layout_state.cpp
   layout_topology.cpp
   mesh_check.cpp
   mesh_io.cpp
+  patch_assessment.cpp
   patch_parameterization.cpp
+  path_embedding.cpp
   path_tracer.cpp
   polygon_soup.cpp
   profile_fit.cpp
   quad_subdivision.cpp
   rotational_patch.cpp
+  segmentation.cpp
 )
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)
 target_include_directories(rotpatch_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotpatch_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support Ceres::ceres TBB::tbb)
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support Ceres::ceres TBB::tbb nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch_geometry)

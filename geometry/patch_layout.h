@@ -44,6 +44,9 @@ struct PatchLayout {
   double epsS = 0.0025;          ///< the threshold the layout was built for
   bool converged = false;        ///< every patch has delta_b <= epsS
   std::string message;           ///< how the construction ended, one line
+  /// Added by segmentation (additive): the cross-field as short segments for viewing, two per
+  /// face of the mesh it was computed on (#S x 6: end points, normalised units).
+  Eigen::Matrix<double, Eigen::Dynamic, 6> fieldLines;
 };
 
 }  // namespace rotpatch

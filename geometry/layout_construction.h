@@ -1,0 +1,54 @@
+#pragma once
+// Layout creation by path insertion and the removal of redundant paths (paper Section 3.3, Fig.
+// 8(c)-(d)): candidates are inserted greedily, farthest first from the paths already inserted
+// (mean distance of their nodes on the M4 stratification of the path graph, the boundary counting
+// as inserted), each one cutting a patch that fails its assessment and not running along an
+// existing path, until every patch passes or no candidate helps; then paths are removed in
+// reverse order of insertion where the patches merged by the removal still pass.
+
+#include <string>
+#include <vector>
+
+#include "geometry/layout_state.h"
+#include "geometry/patch_assessment.h"
+#include "geometry/path_tracer.h"
+
+namespace rotpatch {
+
+/// Options of the insertion (this implementation's choices; the paper's criteria are not
+/// parameterised).
+struct InsertionOptions {
+  int maxPaths = 60;              ///< at most this many insertions (bounds the time)
+  double timeLimitSeconds = 0.0;  ///< stop inserting after this long (0: no limit)
+  /// A candidate may not create a patch with fewer faces or with no interior vertex (a strip
+  /// one edge wide along an existing path).
+  int minPatchFaces = 12;
+  /// Distance given to graph nodes that no inserted path reaches (other layers without a
+  /// singularity to pass through): farther than anything reachable (normalised units).
+  double unreachableDistance = 4.0;
+};
+
+/// How the insertion ended.
+struct InsertionReport {
+  int inserted = 0;            ///< paths inserted
+  int failingPatches = 0;      ///< patches that still fail
+  double largestDeltaB = 0.0;  ///< over the assessed patches (inf if one cannot be fitted)
+  bool converged = false;      ///< every patch passes
+  bool exhausted = false;      ///< stopped because no candidate helps
+  bool capped = false;         ///< stopped at maxPaths or the time limit
+  std::string message;         ///< one line
+};
+
+/// Inserts paths of `pool` into `state` until every patch passes (Section 3.3).
+InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPath>& pool, PatchAssessor& assessor,
+                            LayoutState& state, const InsertionOptions& options = {});
+
+/// Removes redundant field-traced paths, last inserted first, where all patches merged by the
+/// removal pass. Returns the number removed.
+int removeRedundantPaths(PatchAssessor& assessor, LayoutState& state);
+
+/// True if `path` would run along an active path of `state`: it uses a cut edge, or meets an
+/// active field-traced path at a vertex in a parallel field direction.
+bool runsAlongExisting(const LayoutState& state, const LayoutPath& path);
+
+}  // namespace rotpatch

@@ -1,0 +1,127 @@
+#include "geometry/patch_assessment.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <limits>
+
+namespace rotpatch {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+double quadDeltaB(const QuadRegion& region, const PatchFitOptions& options, PatchFit* fit, std::string* why) {
+  auto r = fitPatch(region, options);
+  if (!r) {
+    if (why) *why = r.status().message();
+    return kInf;
+  }
+  if (fit) *fit = r.value();
+  return std::isfinite(r->deltaB) ? r->deltaB : kInf;
+}
+
+size_t PatchAssessor::KeyHash::operator()(const std::vector<int>& k) const {
+  uint64_t h = 1469598103934665603ULL;
+  for (int x : k) {
+    h ^= static_cast<uint64_t>(static_cast<uint32_t>(x));
+    h *= 1099511628211ULL;
+  }
+  return static_cast<size_t>(h);
+}
+
+PatchAssessor::PatchAssessor(const TriMesh& mesh, std::vector<char> surfaceCorners, std::vector<char> singular,
+                             const AssessmentOptions& options)
+    : mesh_(mesh), surfaceCorners_(std::move(surfaceCorners)), singular_(std::move(singular)), options_(options) {}
+
+std::vector<int> PatchAssessor::key(const PatchTopology& p) {
+  std::vector<int> k = p.faces;
+  k.push_back(-1);
+  for (int c : p.corners) k.push_back(p.nodes[c].vertex);
+  return k;
+}
+
+PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const LayoutTopology& topo, int id) const {
+  const PatchTopology& p = topo.patches[id];
+  PatchAssessment a;
+  a.deltaB = kInf;
+  if (static_cast<int>(p.faces.size()) < options_.minFaces) {
+    a.why = "too small";
+    return a;
+  }
+  if (!p.properDisk) {
+    a.why = "not a disk";
+    return a;
+  }
+  if (p.isQuad) {
+    a.quad = true;
+    a.subQuads = 1;
+    a.deltaB = quadDeltaB(toQuadRegion(mesh_, p), options_.fit, &a.fit, &a.why);
+    a.pass = a.deltaB <= options_.epsS;
+    return a;
+  }
+  std::vector<std::string> failures;
+  auto plans = planQuadSubdivision(mesh_, edgeCut, topo, {id}, singular_, options_.virtualSplit, &failures);
+  if (plans.empty()) {
+    a.why = failures.empty() ? "cannot be split into quads" : failures[0];
+    return a;
+  }
+  auto regions = subQuadRegions(mesh_, edgeCut, surfaceCorners_, topo, plans[0]);
+  if (!regions) {
+    a.why = regions.status().message();
+    return a;
+  }
+  a.splittable = true;
+  a.subQuads = static_cast<int>(regions->size());
+  double worst = 0;
+  for (const QuadRegion& r : *regions) {
+    if (r.faces.rows() < options_.minFaces) {
+      worst = kInf;
+      a.why = "a sub-quad is too small";
+      break;
+    }
+    worst = std::max(worst, quadDeltaB(r, options_.fit, nullptr, &a.why));
+    if (worst > options_.epsS) break;  // already failing: the other sub-quads do not matter
+  }
+  a.deltaB = worst;
+  a.pass = worst <= options_.epsS;
+  return a;
+}
+
+std::vector<PatchAssessment> PatchAssessor::assess(const std::vector<int>& edgeCut, const LayoutTopology& topo,
+                                                   const std::vector<int>& idsIn) {
+  std::vector<int> ids = idsIn;
+  if (ids.empty())
+    for (int i = 0; i < static_cast<int>(topo.patches.size()); ++i) ids.push_back(i);
+  std::vector<std::vector<int>> keys(ids.size());
+  std::vector<int> missing;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    keys[i] = key(topo.patches[ids[i]]);
+    if (!cache_.count(keys[i]) &&
+        std::find_if(missing.begin(), missing.end(), [&](int j) { return keys[j] == keys[i]; }) == missing.end())
+      missing.push_back(static_cast<int>(i));
+  }
+  std::vector<PatchAssessment> computed(missing.size());
+  auto run = [&] {
+    tbb::parallel_for(size_t(0), missing.size(), [&](size_t m) {
+      computed[m] = compute(edgeCut, topo, ids[missing[m]]);
+    });
+  };
+  if (options_.threads > 0) {
+    tbb::task_arena arena(options_.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+  for (size_t m = 0; m < missing.size(); ++m) {
+    fits_ += computed[m].subQuads;
+    cache_.emplace(keys[missing[m]], std::move(computed[m]));
+  }
+  std::vector<PatchAssessment> out;
+  out.reserve(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) out.push_back(cache_.at(keys[i]));
+  return out;
+}
+
+}  // namespace rotpatch

@@ -1,0 +1,193 @@
+#include "geometry/segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <set>
+
+#include "geometry/closest_point.h"
+#include "tests/geometry/seg_fixtures.h"
+
+namespace rotpatch {
+namespace {
+
+using testing::SegFixture;
+
+// Every face in exactly one patch; each patch a disk of faces with four distinct corners and
+// sides that are chains of its boundary edges from corner to corner.
+void expectValidLayout(const PatchLayout& layout) {
+  const TriMesh& m = layout.mesh;
+  ASSERT_EQ(layout.facePatch.size(), m.n_faces());
+  size_t total = 0;
+  for (size_t i = 0; i < layout.patches.size(); ++i) {
+    const LayoutPatch& p = layout.patches[i];
+    SCOPED_TRACE("patch " + std::to_string(i));
+    EXPECT_EQ(p.id, static_cast<int>(i));
+    total += p.faces.size();
+    for (int f : p.faces) EXPECT_EQ(layout.facePatch[f], p.id);
+    std::set<int> corners(p.corners.begin(), p.corners.end());
+    EXPECT_EQ(corners.size(), 4u);
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_GE(p.sides[k].size(), 2u);
+      EXPECT_EQ(p.sides[k].front(), p.corners[k]);
+      EXPECT_EQ(p.sides[k].back(), p.corners[(k + 1) % 4]);
+      for (size_t s = 0; s + 1 < p.sides[k].size(); ++s) {
+        auto h = m.find_halfedge(OpenMesh::VertexHandle(p.sides[k][s]), OpenMesh::VertexHandle(p.sides[k][s + 1]));
+        ASSERT_TRUE(h.is_valid());
+        // The patch lies to the left of its sides.
+        auto f = m.face_handle(h);
+        ASSERT_TRUE(f.is_valid());
+        EXPECT_EQ(layout.facePatch[f.idx()], p.id);
+        auto g = m.opposite_face_handle(h);
+        if (g.is_valid()) EXPECT_NE(layout.facePatch[g.idx()], p.id);
+      }
+    }
+    EXPECT_TRUE(std::isfinite(p.deltaB));
+  }
+  EXPECT_EQ(total, m.n_faces());
+}
+
+double largestDeltaB(const PatchLayout& layout) {
+  double d = 0;
+  for (const auto& p : layout.patches) d = std::max(d, p.deltaB);
+  return d;
+}
+
+// Distance of p from the layout boundary (edges between different patches and the border).
+struct LayoutBoundary {
+  std::vector<std::pair<Vec3, Vec3>> segments;
+  explicit LayoutBoundary(const PatchLayout& layout) {
+    const TriMesh& m = layout.mesh;
+    for (auto e : m.edges()) {
+      auto h = m.halfedge_handle(e, 0);
+      auto f = m.face_handle(h), g = m.opposite_face_handle(h);
+      if (f.is_valid() && g.is_valid() && layout.facePatch[f.idx()] == layout.facePatch[g.idx()]) continue;
+      segments.emplace_back(toEigen(m.point(m.from_vertex_handle(h))), toEigen(m.point(m.to_vertex_handle(h))));
+    }
+  }
+  double distance(const Vec3& p) const {
+    double best = 1e300;
+    for (const auto& [a, b] : segments) {
+      Vec3 d = b - a;
+      double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (a + t * d - p).norm());
+    }
+    return best;
+  }
+};
+
+SegmentOptions testOptions(double epsS = 0.0025) {
+  SegmentOptions o;
+  o.epsS = epsS;
+  o.directions.sampleFaces = 200;
+  return o;
+}
+
+// An exact rotational patch (4-control-point profile, the delta_b model) is already one patch.
+TEST(Segmentation, ExactRotationalPatchGivesOnePatch) {
+  for (unsigned seed : {1u, 2u}) {
+    SCOPED_TRACE(seed);
+    auto m = examples::randomRigidMotion(seed);
+    RotationalPatch rp = examples::bsplinePatch(seed == 2, 1.4);
+    examples::GridOptions g;
+    g.nu = g.nv = 28;
+    g.seed = seed;
+    SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(rp.point(u, v)); }, g);
+    SegmentStats stats;
+    auto layout = segment(fx.mesh, testOptions(), &stats);
+    ASSERT_TRUE(layout.isOk()) << layout.status().message();
+    expectValidLayout(*layout);
+    EXPECT_EQ(layout->patches.size(), 1u) << layout->message;
+    EXPECT_TRUE(layout->converged);
+    EXPECT_LT(largestDeltaB(*layout), 0.01 * 0.0025);
+    EXPECT_EQ(stats.inserted, 0);
+  }
+}
+
+// Free-form surfaces: pure quad layouts with every patch within eps_s.
+TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
+  struct Case {
+    const char* name;
+    examples::SurfaceFn f;
+  };
+  for (const Case& c : {Case{"wave roof", examples::waveRoof()}, Case{"skewed dome", examples::skewedDome()},
+                        Case{"saddle", examples::saddle()}}) {
+    SCOPED_TRACE(c.name);
+    examples::GridOptions g;
+    g.nu = g.nv = 30;
+    g.seed = 3;
+    auto m = examples::randomRigidMotion(11);
+    SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(c.f(u, v)); }, g);
+    auto layout = segment(fx.mesh, testOptions());
+    ASSERT_TRUE(layout.isOk()) << layout.status().message();
+    expectValidLayout(*layout);
+    EXPECT_TRUE(layout->converged) << layout->message;
+    for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, 0.0025) << "patch " << p.id;
+  }
+}
+
+// A cylinder-topology tower: a valid quad layout, which needs border-to-border paths between
+// the two boundary loops and, where the rings fail, loops around.
+TEST(Segmentation, TowerGivesAQuadLayout) {
+  examples::GridOptions g;
+  g.nu = 48;
+  g.nv = 16;
+  g.periodicU = true;
+  g.seed = 5;
+  SegFixture fx = testing::makeFixture(examples::twistedTower(), g);
+  auto layout = segment(fx.mesh, testOptions());
+  ASSERT_TRUE(layout.isOk()) << layout.status().message();
+  expectValidLayout(*layout);
+  EXPECT_GE(layout->patches.size(), 2u);
+  EXPECT_TRUE(layout->converged) << layout->message;
+}
+
+TEST(Segmentation, SameInputAndSeedGiveTheSameLayout) {
+  examples::GridOptions g;
+  g.nu = g.nv = 24;
+  SegFixture fx = testing::makeFixture(examples::saddle(), g);
+  SegmentOptions o = testOptions();
+  o.threads = 1;
+  auto a = segment(fx.mesh, o);
+  o.threads = 2;
+  auto b = segment(fx.mesh, o);
+  ASSERT_TRUE(a.isOk() && b.isOk());
+  EXPECT_EQ(a->facePatch, b->facePatch);
+  ASSERT_EQ(a->patches.size(), b->patches.size());
+  for (size_t i = 0; i < a->patches.size(); ++i) {
+    EXPECT_EQ(a->patches[i].corners, b->patches[i].corners);
+    EXPECT_EQ(a->patches[i].deltaB, b->patches[i].deltaB);
+  }
+  EXPECT_EQ(a->mesh.n_vertices(), b->mesh.n_vertices());
+}
+
+// An impossible threshold stops within a bounded time with a message saying how far it got.
+TEST(Segmentation, ImpossibleThresholdEndsWithAClearMessage) {
+  examples::GridOptions g;
+  g.nu = g.nv = 20;
+  SegFixture fx = testing::makeFixture(examples::waveRoof(), g);
+  SegmentOptions o = testOptions(1e-12);
+  o.insertion.maxPaths = 6;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto layout = segment(fx.mesh, o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 120.0);
+  if (layout.isOk()) {
+    EXPECT_FALSE(layout->converged);
+    EXPECT_NE(layout->message.find("stopped after"), std::string::npos) << layout->message;
+    expectValidLayout(*layout);
+  } else {
+    EXPECT_EQ(layout.status().code(), ErrorCode::kInfeasible);
+    EXPECT_NE(layout.status().message().find("stopped after"), std::string::npos) << layout.status().message();
+  }
+}
+
+TEST(Segmentation, RejectsBadOptions) {
+  SegFixture fx = testing::makeRevolutionFixture(examples::cylinderSurface(), 6, 6, 1);
+  auto r = segment(fx.mesh, testOptions(0.0));
+  ASSERT_FALSE(r.isOk());
+  EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace rotpatch
