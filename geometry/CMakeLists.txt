@@ -4,6 +4,7 @@ add_library(rotpatch_geometry
   axis_fit.cpp
   bspline.cpp
   candidate_paths.cpp
+  ceres_support.cpp
   closest_point.cpp
   cross_field.cpp
   face_directions.cpp
@@ -16,6 +17,7 @@ add_library(rotpatch_geometry
   mesh_check.cpp
   mesh_io.cpp
   patch_assessment.cpp
+  patch_fit.cpp
   patch_parameterization.cpp
   path_embedding.cpp
   path_tracer.cpp

@@ -20,10 +20,12 @@ add_executable(geometry_tests
   geometry/face_directions_test.cpp
   geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/patch_fit_test.cpp
   geometry/path_tracer_test.cpp
   geometry/profile_fit_test.cpp
   geometry/quad_subdivision_test.cpp
   geometry/rotational_patch_test.cpp
+  geometry/segmentation_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
   rotpatch_test_support)
