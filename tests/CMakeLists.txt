@@ -17,15 +17,21 @@ add_executable(geometry_tests
   geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
+  geometry/cross_field_test.cpp
+  geometry/face_directions_test.cpp
   geometry/global_optimization_test.cpp
+  geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
   geometry/patch_assembly_test.cpp
   geometry/patch_fit_test.cpp
+  geometry/path_tracer_test.cpp
   geometry/pipeline_test.cpp
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
+  geometry/quad_subdivision_test.cpp
   geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
+  geometry/segmentation_test.cpp
   geometry/symmetry_test.cpp
   geometry/tessellation_test.cpp
 )
