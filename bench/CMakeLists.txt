@@ -2,3 +2,7 @@
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE rotpatch::geometry rotpatch::examples)
 rotpatch_warnings(bench_fit)
+
+add_executable(bench_run bench_run.cpp)
+target_link_libraries(bench_run PRIVATE rotpatch::geometry rotpatch::examples)
+rotpatch_warnings(bench_run)

@@ -4,6 +4,7 @@ add_executable(rotpatch
   cli_common.cpp
   cmd_example.cpp
   cmd_info.cpp
+  cmd_run.cpp
 )
 target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)

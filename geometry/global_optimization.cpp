@@ -2,15 +2,14 @@
 
 #include <ceres/ceres.h>
 #include <ceres/sphere_manifold.h>
-#include <glog/logging.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <mutex>
 
+#include "geometry/ceres_support.h"
 #include "geometry/closest_point.h"
 
 namespace rotpatch {
@@ -86,18 +85,6 @@ void normalize3(T v[3]) {
   using std::sqrt;
   const T n = sqrt(dot3(v, v) + T(1e-300));
   for (int k = 0; k < 3; ++k) v[k] /= n;
-}
-
-// Ceres reports through glog; the library prints nothing (failures come back as a Status).
-void quietLogging() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("rotpatch");
-    FLAGS_minloglevel = google::GLOG_FATAL;
-    FLAGS_logtostderr = false;
-    FLAGS_alsologtostderr = false;
-    FLAGS_stderrthreshold = google::GLOG_FATAL;
-  });
 }
 
 // One patch in a residual: which blocks (a primary) and whether mirrored.
@@ -237,6 +224,18 @@ struct EndCost {
     r[0] = sqrtWt * (T(1) - dot3(t1, t2));
     r[1] = sqrtWt * dot3(c1, c1) * 0.5;
     r[2] = sqrtWt * dot3(c2, c2) * 0.5;
+    return true;
+  }
+};
+
+// The axis point may slide along the axis without changing the patch (a gauge freedom that
+// leaves the normal equations singular): a weak pull back along the axis keeps it fixed.
+struct AxisGaugeCost {
+  Vec3 c0;
+  double sqrtW = 1.0;
+  template <class T>
+  bool operator()(const T* c, const T* a, T* r) const {
+    r[0] = sqrtW * ((c[0] - c0[0]) * a[0] + (c[1] - c0[1]) * a[1] + (c[2] - c0[2]) * a[2]);
     return true;
   }
 };
@@ -524,6 +523,13 @@ struct Builder {
             new ceres::AutoDiffCostFunction<SmoothCost<M>, 3 * M, 3 * M>(new SmoothCost<M>(sm)),
             nullptr, V.ctrl[q].data());
       }
+      if (q == p && !eval) {
+        AxisGaugeCost gc;
+        gc.c0 = Vec3(V.c[q][0], V.c[q][1], V.c[q][2]);
+        gc.sqrtW = 1e-3;
+        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<AxisGaugeCost, 1, 3, 3>(new AxisGaugeCost(gc)),
+                                  nullptr, V.c[q].data(), V.a[q].data());
+      }
       if (q == p) {
         PlanarCost<M> pc;
         pc.sqrtW = w(o.wp);
@@ -575,7 +581,7 @@ struct Builder {
   }
 
   Result<int> solve(Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
-    quietLogging();
+    ensureCeresLogging();
     ceres::Problem::Options po;
     ceres::Problem problem(po);
     run(&problem, V, targets);

@@ -8,6 +8,8 @@
 #include <numeric>
 #include <queue>
 
+#include <tbb/global_control.h>
+
 #include "geometry/closest_point.h"
 
 namespace rotpatch {
@@ -184,6 +186,45 @@ Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayou
   }
   addStage(stages, "replacement", sw.lap());
   return runFromAssembly(input, std::move(as.value()), options, std::move(stages));
+}
+
+Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options) {
+  if (options.threads < 0) return Status::invalidInput("run: the number of threads must be >= 0");
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<size_t>(options.threads));
+  std::vector<std::pair<std::string, double>> stages;
+  Stopwatch sw;
+  SymmetryDetection sym = detectSymmetry(input.mesh, options.symmetry, options.symmetryTolerance);
+  TriMesh surface = input.mesh;
+  if (sym.found) {
+    auto half = halfMesh(input.mesh, sym.plane);
+    if (!half) return half.status();
+    surface = std::move(half.value());
+  }
+  addStage(stages, "symmetry", sw.lap());
+  ROTPATCH_RETURN_IF_ERROR(remesh(surface, options.remeshing));
+  addStage(stages, "remeshing", sw.lap());
+  SegmentOptions so = options.segmentation;
+  so.threads = options.threads;
+  auto layout = segment(surface, so);
+  if (!layout) return layout.status();
+  AssemblySymmetry assemblySymmetry;
+  PatchLayout whole;
+  if (sym.found) {
+    auto mirrored = mirrorLayout(layout.value(), sym.plane, assemblySymmetry);
+    if (!mirrored) return mirrored.status();
+    whole = std::move(mirrored.value());
+  } else {
+    whole = std::move(layout.value());
+  }
+  addStage(stages, "segmentation", sw.lap());
+  auto res = runFromLayout(input, whole, options, std::move(stages), assemblySymmetry);
+  if (!res) return res.status();
+  res->layout = std::move(whole);
+  res->symmetry = sym;
+  return res;
 }
 
 }  // namespace rotpatch

@@ -11,8 +11,10 @@
 #include "geometry/input_surface.h"
 #include "geometry/patch_assembly.h"
 #include "geometry/post_process.h"
+#include "geometry/remesh.h"
 #include "geometry/run_statistics.h"
 #include "geometry/seam_snapping.h"
+#include "geometry/segmentation.h"
 #include "geometry/status.h"
 #include "geometry/symmetry.h"
 #include "geometry/tessellation.h"
@@ -21,8 +23,11 @@ namespace rotpatch {
 
 /// Options of the run (`rotpatch run`).
 struct PipelineOptions {
-  /// epsilon_s of the segmentation (Section 3.3), normalised units (mean squared distance).
-  double epsS = 0.0025;
+  /// The input remeshed before the segmentation (remesh.h; about 7,000 triangles).
+  RemeshOptions remeshing;
+  /// The segmentation (Sections 3.2-3.3): epsilon_s = 0.0025 (normalised units, a mean squared
+  /// distance), seed, threads.
+  SegmentOptions segmentation;
   /// l*, the target edge length (Section 3.5), normalised units; 0 chooses it so that the mesh
   /// has about `targetFaces` faces (sqrt(area / targetFaces)).
   double edgeLength = 0.0;
@@ -34,13 +39,17 @@ struct PipelineOptions {
   bool preserveBoundary = false;
   double boundaryWeight = 10.0;
   SymmetryMode symmetry = SymmetryMode::kNone;
+  /// With kAuto, a plane is taken if the RMS distance of the reflected input from the input is
+  /// below this fraction of the bounding-box diagonal.
+  double symmetryTolerance = 1e-3;
   /// The iterative strategy (Section 4.1): this many further rounds, each taking the smoothed
   /// mesh as the new target and optimising again.
   int iterate = 0;
   /// Seam snapping (seam_snapping.h): profile seams with a gap below this fraction of l* are
   /// closed exactly; 0 disables it.
   double snapTolerance = 0.05;
-  unsigned seed = 1;
+  /// TBB threads (0: TBB's default). The result does not depend on it.
+  int threads = 0;
 };
 
 /// Everything a run produces (normalised units).
@@ -54,6 +63,8 @@ struct PipelineResult {
   double edgeLength = 0.0;            ///< l* used (normalised)
   int rounds = 1;                     ///< optimisation rounds made
   RunStatistics stats;
+  PatchLayout layout;                 ///< the segmentation (whole surface), when run from one
+  SymmetryDetection symmetry;         ///< the plane used, if any
 };
 
 /// The default l* for an input (normalised units): sqrt(area / targetFaces).
@@ -74,6 +85,11 @@ Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayou
                                      const PipelineOptions& options,
                                      std::vector<std::pair<std::string, double>> stages = {},
                                      const AssemblySymmetry& symmetry = {});
+
+/// The whole method from a loaded surface (`rotpatch run`): remeshing, segmentation (with
+/// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout. The
+/// deviations are measured from the loaded input.mesh.
+Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options);
 
 /// Makes the smoothed mesh the target of the next round (Section 4.1, iterative strategy): the
 /// triangulated mesh, each patch's faces, corners and side polylines taken from it.

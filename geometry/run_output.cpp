@@ -9,9 +9,9 @@ namespace rotpatch {
 
 namespace {
 
-nlohmann::json vec(const Vec3& x) { return nlohmann::json::array({x.x(), x.y(), x.z()}); }
+nlohmann::ordered_json vec(const Vec3& x) { return nlohmann::ordered_json::array({x.x(), x.y(), x.z()}); }
 
-Status writeJson(const std::string& path, const nlohmann::json& j) {
+Status writeJson(const std::string& path, const nlohmann::ordered_json& j) {
   return writeFileAtomically(path, [&](std::ostream& out) {
     out << j.dump(2) << "\n";
     return true;
@@ -84,13 +84,13 @@ Status writeTessellations(const std::string& path, const std::vector<PatchGrid>&
 
 Status writePatchesJson(const std::string& path, const PatchAssembly& as, const SideCounts& counts,
                         const Normalization& n) {
-  nlohmann::json patches = nlohmann::json::array();
+  nlohmann::ordered_json patches = nlohmann::ordered_json::array();
   for (int p = 0; p < as.numPatches(); ++p) {
     const RotationalPatch& rp = as.patches[p];
-    nlohmann::json ctrl = nlohmann::json::array();
+    nlohmann::ordered_json ctrl = nlohmann::ordered_json::array();
     const MatX3& P = rp.profile.controlPoints();
     for (Eigen::Index i = 0; i < P.rows(); ++i) ctrl.push_back(vec(n.toInput(P.row(i).transpose())));
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["id"] = p;
     j["axis_point"] = vec(n.toInput(rp.axisPoint));
     j["axis_direction"] = vec(rp.axisDir.normalized());
@@ -101,13 +101,13 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& as, const 
     j["n_v"] = counts.nv[p];
     patches.push_back(j);
   }
-  nlohmann::json root;
+  nlohmann::ordered_json root;
   root["patches"] = patches;
   return writeJson(path, root);
 }
 
 Status writeReportJson(const std::string& path, const RunStatistics& s) {
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["n_p"] = s.np;
   j["n_f"] = s.nf;
   j["k_f"] = s.kf;
@@ -120,7 +120,7 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["rms_deviation"] = s.rmsDeviation;
   j["max_deviation"] = s.maxDeviation;
   j["max_kink_deg"] = s.maxKinkDeg;
-  nlohmann::json stages = nlohmann::json::object();
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, sec] : s.stages) stages[name] = sec;
   j["stages"] = stages;
   return writeJson(path, j);

@@ -205,7 +205,15 @@ Result<PatchLayout> mirrorLayout(const PatchLayout& half, const MirrorPlane& pla
     Singularity m = s;
     m.face = s.face + nf;
     m.position = plane.reflect(s.position);
+    m.vertex = s.vertex >= 0 && s.vertex < nv ? image[s.vertex] : -1;
     full.singularities.push_back(m);
+  }
+  const Eigen::Index nl = half.fieldLines.rows();
+  full.fieldLines.resize(2 * nl, 6);
+  for (Eigen::Index i = 0; i < nl; ++i) {
+    full.fieldLines.row(i) = half.fieldLines.row(i);
+    full.fieldLines.row(nl + i).head<3>() = plane.reflect(half.fieldLines.row(i).head<3>().transpose()).transpose();
+    full.fieldLines.row(nl + i).tail<3>() = plane.reflect(half.fieldLines.row(i).tail<3>().transpose()).transpose();
   }
   full.epsS = half.epsS;
   full.converged = half.converged;

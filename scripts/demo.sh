@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The main job on a built-in example surface; writes under out/demo/.
+# The main job on a built-in example surface: `rotpatch run` on the C1 canopy (three rotational
+# patches swept along tangent arcs, paper Section 4.2); writes under out/demo/.
 set -euo pipefail
 rotpatch=$1
 out=$2
 rm -rf "$out.tmp" && mkdir -p "$out.tmp"
-"$rotpatch" example revolution --out "$out.tmp/input.obj"
-"$rotpatch" info "$out.tmp/input.obj" --json > "$out.tmp/info.json"
+"$rotpatch" example canopy --triangles 6000 --out "$out.tmp/input.obj"
+"$rotpatch" run "$out.tmp/input.obj" --out "$out.tmp"
 rm -rf "$out" && mv "$out.tmp" "$out"
-echo "demo: wrote $out/input.obj (built-in surface of revolution) and $out/info.json"
+echo "demo: wrote $out/input.obj (built-in C1 canopy) and the run's output in $out/:" \
+  "quadmesh.obj, patches.json, patches_tessellated.obj, layout.json, report.json"

@@ -42,8 +42,10 @@ gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
   cli/input_rejection_test.cpp
+  cli/run_test.cpp
 )
-target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support)
+target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
+  nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,191 @@
+// `rotpatch run` end to end (issue 4, items 7-8): the files, their contract (docs/formats.md),
+// read back by a small reader of the test's own, and the options.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "examples/generators/c1_sweep.h"
+#include "examples/generators/sampling.h"
+#include "geometry/mesh_io.h"
+#include "geometry/rotational_patch.h"
+#include "tests/support/quad_checks.h"
+#include "tests/support/test_support.h"
+
+namespace rotpatch {
+namespace {
+
+using testing::CommandResult;
+using testing::TempDir;
+
+// An OBJ reader of the test's own: vertices, faces (1-based, v or v/t/n) and the current group.
+PolygonSoup readObjIndependently(const std::string& path) {
+  PolygonSoup soup;
+  std::istringstream in(testing::readText(path));
+  std::string line, group;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      double x, y, z;
+      ls >> x >> y >> z;
+      soup.points.emplace_back(x, y, z);
+    } else if (tag == "g") {
+      ls >> group;
+    } else if (tag == "f") {
+      std::vector<int> f;
+      std::string tok;
+      while (ls >> tok) f.push_back(std::stoi(tok.substr(0, tok.find('/'))) - 1);
+      soup.addFace(f, group);
+    }
+  }
+  return soup;
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(testing::readText(path)); }
+
+std::string exampleMesh(const TempDir& dir, const std::string& name, int triangles) {
+  std::string path = dir.file(name + ".obj");
+  CommandResult r = testing::runCommand(testing::cliPath() + " example " + name + " --triangles " +
+                                        std::to_string(triangles) + " --out '" + path + "'");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return path;
+}
+
+CommandResult run(const std::string& mesh, const std::string& out, const std::string& flags = "") {
+  return testing::runCommand(testing::cliPath() + " run '" + mesh + "' --out '" + out + "' " + flags);
+}
+
+double diagonal(const PolygonSoup& s) {
+  Eigen::AlignedBox3d b;
+  for (const auto& p : s.points) b.extend(p);
+  return b.diagonal().norm();
+}
+
+TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 4000);
+  CommandResult r = run(mesh, dir.file("out"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f : {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "report.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
+  // report.json: exactly the listed keys.
+  nlohmann::json rep = readJson(dir.file("out/report.json"));
+  std::set<std::string> keys;
+  for (auto it = rep.begin(); it != rep.end(); ++it) keys.insert(it.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n", "t_seconds",
+                                         "rms_deviation", "max_deviation", "max_kink_deg", "stages"}));
+  EXPECT_TRUE(rep["stages"].is_object());
+  EXPECT_GT(rep["stages"].size(), 5u);
+  // Recount from quadmesh.obj.
+  PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));
+  std::set<std::string> rows;
+  int transition = 0;
+  for (size_t f = 0; f < q.faces.size(); ++f) {
+    EXPECT_EQ(q.faces[f].size(), 4u);
+    const std::string& g = q.groupOf(f);
+    if (g == "transition") ++transition;
+    else {
+      EXPECT_EQ(g.rfind("row_", 0), 0u) << g;
+      rows.insert(g);
+    }
+  }
+  const int nf = static_cast<int>(q.faces.size());
+  EXPECT_EQ(rep["n_f"].get<int>(), nf);
+  EXPECT_EQ(rep["k_f"].get<int>(), static_cast<int>(rows.size()));
+  EXPECT_EQ(rep["n_t"].get<int>(), transition);
+  EXPECT_NEAR(rep["r"].get<double>(), 1.0 - static_cast<double>(rows.size() + transition) / nf, 1e-12);
+  // A seamless mesh of congruent rows; the canopy is a C1 assembly.
+  const double diag = diagonal(q);
+  EXPECT_EQ(testing::expectSeamless(q, 1e-6 * diag), 1);
+  EXPECT_EQ(testing::expectRowsCongruent(q, "row_", 1e-9), static_cast<int>(rows.size()));
+  EXPECT_LE(transition, 0.02 * nf);
+  EXPECT_LT(rep["max_deviation"].get<double>(), 0.01);
+  // patches.json reproduces the fixed faces' corners (docs/formats.md): face (i, j) of patch id
+  // has corner P(i / n_u, j / n_v).
+  nlohmann::json pj = readJson(dir.file("out/patches.json"));
+  EXPECT_EQ(static_cast<int>(pj["patches"].size()), rep["n_p"].get<int>());
+  std::vector<Vec3> corners;
+  for (const auto& p : pj["patches"]) {
+    RotationalPatch rp;
+    auto v3 = [](const nlohmann::json& a) { return Vec3(a[0], a[1], a[2]); };
+    rp.axisPoint = v3(p["axis_point"]);
+    rp.axisDir = v3(p["axis_direction"]);
+    rp.angle0 = p["angle0"];
+    rp.angle1 = p["angle1"];
+    MatX3 ctrl(p["profile_control_points"].size(), 3);
+    for (size_t i = 0; i < p["profile_control_points"].size(); ++i)
+      ctrl.row(i) = v3(p["profile_control_points"][i]).transpose();
+    rp.profile = CubicBSpline(ctrl);
+    const int nu = p["n_u"], nv = p["n_v"];
+    for (int j = 0; j <= nv; ++j)
+      for (int i = 0; i <= nu; ++i) corners.push_back(rp.point(static_cast<double>(i) / nu, static_cast<double>(j) / nv));
+  }
+  int unmatched = 0;
+  for (size_t f = 0; f < q.faces.size(); ++f) {
+    if (q.groupOf(f) == "transition") continue;
+    for (int v : q.faces[f]) {
+      double best = 1e300;
+      for (const Vec3& c : corners) best = std::min(best, (c - q.points[v]).norm());
+      if (best > 1e-9 * diag) ++unmatched;
+    }
+  }
+  EXPECT_EQ(unmatched, 0);
+  // The tessellations before merging: one group per patch.
+  PolygonSoup t = readObjIndependently(dir.file("out/patches_tessellated.obj"));
+  std::set<std::string> groups(t.groups.begin(), t.groups.end());
+  EXPECT_EQ(static_cast<int>(groups.size()), rep["n_p"].get<int>());
+  EXPECT_EQ(t.faces.size(), q.faces.size());
+  nlohmann::json lj = readJson(dir.file("out/layout.json"));
+  EXPECT_EQ(lj["n_p"].get<int>(), rep["n_p"].get<int>());
+}
+
+TEST(RunCommand, SameInputAndSeedGiveIdenticalFiles) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 3000);
+  ASSERT_EQ(run(mesh, dir.file("a"), "--seed 4 --threads 2").exitCode, 0);
+  ASSERT_EQ(run(mesh, dir.file("b"), "--seed 4 --threads 1").exitCode, 0);
+  for (const char* f : {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "layout.obj"})
+    EXPECT_EQ(testing::readText(dir.file(std::string("a/") + f)), testing::readText(dir.file(std::string("b/") + f)))
+        << f;
+  nlohmann::json a = readJson(dir.file("a/report.json")), b = readJson(dir.file("b/report.json"));
+  for (const char* k : {"t_seconds", "stages"}) {
+    a.erase(k);
+    b.erase(k);
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(RunCommand, PlanarGivesPlanarFixedFaces) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 3000);
+  CommandResult r = run(mesh, dir.file("out"), "--planar");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));
+  EXPECT_LT(testing::maxRelativeNonPlanarity(q, "row_"), 1e-9);
+}
+
+TEST(RunCommand, BadInputWritesNothing) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 1000);
+  struct Case {
+    std::string mesh, flags;
+  };
+  for (const Case& c : {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"},
+                        Case{mesh, "--delta-s 0"}, Case{mesh, "--edge-length -2"},
+                        Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"}, Case{mesh, "--iterate -1"}}) {
+    SCOPED_TRACE(c.mesh + " " + c.flags);
+    CommandResult r = run(c.mesh, dir.file("out"), c.flags);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+    EXPECT_GE(testing::lineCount(r.err), 1);
+  }
+}
+
+}  // namespace
+}  // namespace rotpatch
