@@ -228,10 +228,11 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     return std::abs(U.dot(n)) / e;
   };
   auto current = [&](int w) -> Vec3 { return qm.vertices.row(w).transpose(); };
-  // The roughness an unmerged vertex has in its own patch tessellation.
-  std::vector<double> ownRoughness(nv, 0.0);
+  // An unmerged vertex has all its neighbours in its own patch: its umbrella vector there.
+  std::vector<Vec3> ownUmbrella(nv, Vec3::Zero());
+  std::vector<double> ownEdge(nv, 1.0);
   for (int v = 0; v < nv; ++v) {
-    if (members[v].size() != 1) continue;
+    if (members[v].size() != 1 || umbrellaNb[v].empty()) continue;
     const int p = members[v][0].first;
     auto inPatch = [&](int w) -> Vec3 {
       for (auto [pp, ii] : members[w])
@@ -239,18 +240,35 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
       ROTPATCH_ASSERT(false, "a neighbour of an unmerged vertex lies in its patch");
       return Vec3::Zero();
     };
-    ownRoughness[v] = roughness(v, inPatch);
+    const Vec3 x = inPatch(v);
+    Vec3 m = Vec3::Zero();
+    double e = 0.0;
+    for (int w : umbrellaNb[v]) {
+      m += inPatch(w);
+      e += (inPatch(w) - x).norm();
+    }
+    ownUmbrella[v] = m / static_cast<double>(umbrellaNb[v].size()) - x;
+    ownEdge[v] = e / static_cast<double>(umbrellaNb[v].size());
   }
   // A merged vertex is compared with the unmerged vertices around it.
+  std::vector<double> seamReference(nv, 0.0);
   for (int v = 0; v < nv; ++v) {
     if (members[v].size() == 1) continue;
-    double ref = 0.0;
     for (int w : ring[v])
-      if (members[w].size() == 1) ref = std::max(ref, ownRoughness[w]);
-    ownRoughness[v] = ref;
+      if (members[w].size() == 1 && ownEdge[w] > 0)
+        seamReference[v] = std::max(seamReference[v], std::abs(ownUmbrella[w].norm()) / ownEdge[w]);
   }
-  // The smoothness test of Step 3 (see PostProcessOptions::deltaS).
-  auto failsDeltaS = [&](int v) { return roughness(v, current) - ownRoughness[v] > options.deltaS; };
+  // The smoothness test of Step 3 (see PostProcessOptions::deltaS): for an unmerged vertex, how
+  // far its distance vector to its neighbours' average moved from its own tessellation's; for a
+  // seam vertex, the normal part of that vector beyond what its neighbours have.
+  auto failsDeltaS = [&](int v) {
+    if (members[v].size() == 1) {
+      if (umbrellaNb[v].empty() || !(ownEdge[v] > 0)) return false;
+      const Vec3 U = umbrella(umbrellaNb, qm.vertices, v);
+      return (U - ownUmbrella[v]).norm() / ownEdge[v] > options.deltaS;
+    }
+    return roughness(v, current) - seamReference[v] > options.deltaS;
+  };
   qm.vertexFree.assign(nv, 0);
   auto setFree = [&](int v) {
     qm.vertexFree[v] = 1;

@@ -16,13 +16,16 @@ namespace rotpatch {
 /// Options of the post-processing; the defaults are the paper's (Section 4).
 struct PostProcessOptions {
   /// delta_s (Step 3). The paper tests the distance of a vertex from the average of its
-  /// neighbours. Here that distance is (a) taken along the vertex normal (across the boundary
-  /// curve for a boundary vertex), so that a change of face size across a seam, which every
-  /// tessellation of patches of different radii has, does not count as roughness; (b) divided
-  /// by the mean length of the vertex's edges, so that delta_s is dimensionless (0.05 is a kink
-  /// of about 11 degrees); and (c) taken in excess of what the vertex has in its own patch
-  /// tessellation (for a seam vertex: the most its unmerged neighbours have), so that curvature
-  /// at a coarse resolution does not make the region grow into the patches.
+  /// neighbours (paper Fig. 15 shows delta_s = 0.2, 0.05, 0.01). Here that distance vector is
+  /// divided by the mean length of the vertex's edges, so that delta_s is dimensionless, and it
+  /// is compared with what the vertex has in its own patch tessellation: a fixed vertex (whose
+  /// neighbours all lie in its patch) fails when its distance vector moved by more than delta_s
+  /// (a step, a kink or a stretch next to the transition region; curvature that the patch has
+  /// by itself does not count, so a strongly curved patch at a coarse resolution is not eaten
+  /// by the growth). A merged seam vertex that the merge did not move fails when the part of its
+  /// distance vector along the vertex normal (across the boundary curve on the boundary)
+  /// exceeds the most its unmerged neighbours have by delta_s: a crease (about 11 degrees at
+  /// 0.05), not the change of face size across a seam that patches of different radii give.
   double deltaS = 0.05;
   /// Step 4: the largest number of growth rounds (each followed by one smoothing solve).
   int maxIterations = 30;
