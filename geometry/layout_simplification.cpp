@@ -100,7 +100,7 @@ void removeChain(LayoutState& state, const std::vector<int>& chain) {
     LayoutPath p;
     p.kind = path.kind == LayoutPath::Kind::kSpoke ? LayoutPath::Kind::kSpoke : LayoutPath::Kind::kBorderToBorder;
     for (int i = a; i <= b; ++i) {
-      const int k = i % n;
+      const int k = loop ? i % n : i;
       p.vertices.push_back(path.vertices[k]);
       if (!path.directions.empty()) p.directions.push_back(path.directions[k]);
     }

@@ -22,6 +22,29 @@ double quadDeltaB(const QuadRegion& region, const PatchFitOptions& options, Patc
   return std::isfinite(r->deltaB) ? r->deltaB : kInf;
 }
 
+void taubinSmooth(std::vector<Vec3>& x, int iterations) {
+  const size_t n = x.size();
+  if (n < 3) return;
+  std::vector<Vec3> y(n);
+  for (int it = 0; it < iterations; ++it)
+    for (double step : {0.5, -0.53}) {
+      y = x;
+      for (size_t i = 1; i + 1 < n; ++i) y[i] = x[i] + step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
+      x.swap(y);
+    }
+}
+
+void smoothRegionSides(QuadRegion& region, int iterations, const std::array<bool, 4>& smooth) {
+  for (int k = 0; k < 4; ++k) {
+    if (!smooth[k]) continue;
+    const auto& side = region.sides[k];
+    std::vector<Vec3> x;
+    for (int v : side) x.push_back(region.vertices.row(v).transpose());
+    taubinSmooth(x, iterations);
+    for (size_t i = 1; i + 1 < side.size(); ++i) region.vertices.row(side[i]) = x[i].transpose();
+  }
+}
+
 size_t PatchAssessor::KeyHash::operator()(const std::vector<int>& k) const {
   uint64_t h = 1469598103934665603ULL;
   for (int x : k) {
@@ -42,6 +65,20 @@ std::vector<int> PatchAssessor::key(const PatchTopology& p) {
   return k;
 }
 
+namespace {
+// Sides of a patch that are not on the mesh boundary (traced paths, to be smoothed).
+std::array<bool, 4> innerSides(const TriMesh& mesh, const std::array<std::vector<int>, 4>& sides) {
+  std::array<bool, 4> inner{};
+  for (int k = 0; k < 4; ++k) {
+    inner[k] = true;
+    if (sides[k].size() < 2) continue;
+    auto h = mesh.find_halfedge(OpenMesh::VertexHandle(sides[k][0]), OpenMesh::VertexHandle(sides[k][1]));
+    inner[k] = !(h.is_valid() && mesh.is_boundary(mesh.edge_handle(h)));
+  }
+  return inner;
+}
+}  // namespace
+
 PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const LayoutTopology& topo, int id) const {
   const PatchTopology& p = topo.patches[id];
   PatchAssessment a;
@@ -57,7 +94,10 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
   if (p.isQuad) {
     a.quad = true;
     a.subQuads = 1;
-    a.deltaB = quadDeltaB(toQuadRegion(mesh_, p), options_.fit, &a.fit, &a.why);
+    QuadRegion region = toQuadRegion(mesh_, p);
+    auto sides = p.sides();
+    smoothRegionSides(region, options_.sideSmoothing, innerSides(mesh_, {sides[0], sides[1], sides[2], sides[3]}));
+    a.deltaB = quadDeltaB(region, options_.fit, &a.fit, &a.why);
     a.pass = a.deltaB <= options_.epsS;
     return a;
   }
@@ -67,7 +107,8 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
     a.why = failures.empty() ? "cannot be split into quads" : failures[0];
     return a;
   }
-  auto regions = subQuadRegions(mesh_, edgeCut, surfaceCorners_, topo, plans[0]);
+  std::vector<std::array<std::vector<int>, 4>> meshSides;
+  auto regions = subQuadRegions(mesh_, edgeCut, surfaceCorners_, topo, plans[0], &meshSides);
   if (!regions) {
     a.why = regions.status().message();
     return a;
@@ -75,7 +116,9 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
   a.splittable = true;
   a.subQuads = static_cast<int>(regions->size());
   double worst = 0;
-  for (const QuadRegion& r : *regions) {
+  for (size_t i = 0; i < regions->size(); ++i) {
+    QuadRegion& r = (*regions)[i];
+    smoothRegionSides(r, options_.sideSmoothing, innerSides(mesh_, meshSides[i]));
     if (r.faces.rows() < options_.minFaces) {
       worst = kInf;
       a.why = "a sub-quad is too small";

@@ -22,6 +22,12 @@ struct AssessmentOptions {
   /// (the final subdivision runs the paper's five).
   QuadSubdivisionOptions virtualSplit = {1, 0.15, false};
   int minFaces = 8;      ///< patches with fewer faces are not fitted (they fail)
+  /// The inner sides of an assessed patch are traced paths, zigzag chains of mesh edges that the
+  /// final layout smooths (path_embedding.h); delta_b is measured with those sides smoothed in
+  /// the same way (this many Taubin steps along each side, corners fixed; sides on the mesh
+  /// boundary are left as they are), so that the zigzag does not count against the patch. 0
+  /// measures the zigzag sides.
+  int sideSmoothing = 10;
   int threads = 0;       ///< TBB threads for assessing several patches (0: TBB's default)
 };
 
@@ -67,6 +73,14 @@ class PatchAssessor {
   std::unordered_map<std::vector<int>, PatchAssessment, KeyHash> cache_;
   int fits_ = 0;
 };
+
+/// Taubin smoothing (lambda 0.5, mu -0.53: the zigzag goes, the side's own curvature stays) of a
+/// polyline in place, ends fixed: `iterations` pairs of steps.
+void taubinSmooth(std::vector<Vec3>& points, int iterations);
+
+/// Smooths the sides k of a region with smooth[k] in place (taubinSmooth of each side's
+/// vertices, corners fixed).
+void smoothRegionSides(QuadRegion& region, int iterations, const std::array<bool, 4>& smooth = {true, true, true, true});
 
 /// delta_b of one quad region, or +inf (with `why`) when fitPatch rejects it.
 double quadDeltaB(const QuadRegion& region, const PatchFitOptions& options, PatchFit* fit = nullptr,

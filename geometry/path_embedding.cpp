@@ -73,11 +73,12 @@ bool embedSide(TriMesh& mesh, const std::vector<int>& chain, std::map<Pair, int>
   // The side in the map, smoothed with fixed ends.
   std::vector<Vec2> x(m + 1);
   for (int i = 0; i <= m; ++i) x[i] = uv->row(local.at(chain[i])).transpose();
-  for (int it = 0; it < o.smoothingIterations; ++it) {
-    std::vector<Vec2> y = x;
-    for (int i = 1; i < m; ++i) y[i] = x[i] + o.smoothingStep * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
-    x = y;
-  }
+  for (int it = 0; it < o.smoothingIterations; ++it)
+    for (double step : {o.smoothingStep, -o.smoothingStep - 0.03}) {  // Taubin: lambda, mu
+      std::vector<Vec2> y = x;
+      for (int i = 1; i < m; ++i) y[i] = x[i] + step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
+      x = y;
+    }
   // Crossings of the smoothed polyline with the strip's edges.
   struct Crossing {
     double sigma;  // segment index + position on it

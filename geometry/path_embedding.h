@@ -3,7 +3,8 @@
 // are sequences of adjacent edges from a triangle mesh, they are typically in zigzag shapes. We
 // smooth these paths, reproject them over the surface ... and update the rest of the mesh
 // accordingly"). Each patch side (a chain of path edges between two layout nodes) is smoothed in
-// a flat (ARAP) map of the strip of faces around it, so the smoothed curve lies on the surface;
+// a flat (ARAP) map of the strip of faces around it (Taubin smoothing), so the smoothed curve lies
+// on the surface;
 // the mesh is then split along the curve: a new vertex where it crosses an edge (or the vertex
 // it passes next to), and the curve's edges become the side. Sides the method cannot embed
 // safely (strip not a disk, curve leaving the strip or crossing another path) keep their edges.
@@ -16,8 +17,10 @@ namespace rotpatch {
 
 /// Options of the embedding (this implementation's choices).
 struct EmbeddingOptions {
-  int smoothingIterations = 10;  ///< Laplacian smoothing steps of the side in its flat map
-  double smoothingStep = 0.5;    ///< lambda of each step
+  /// Taubin smoothing of the side in its flat map (pairs of steps lambda, mu = -lambda - 0.03:
+  /// the zigzag goes, the side's own bend stays).
+  int smoothingIterations = 10;
+  double smoothingStep = 0.5;    ///< lambda
   /// A crossing this close to an end of the crossed edge (fraction of the edge) uses that
   /// vertex instead of a new one (no slivers).
   double snap = 0.2;

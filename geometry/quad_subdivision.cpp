@@ -381,7 +381,9 @@ void cutSpokes(const TriMesh& mesh, const PatchSplitPlan& plan, int pathId, std:
 
 Result<std::vector<QuadRegion>> subQuadRegions(const TriMesh& mesh, const std::vector<int>& edgeCut,
                                                const std::vector<char>& surfaceCorners,
-                                               const LayoutTopology& topo, const PatchSplitPlan& plan) {
+                                               const LayoutTopology& topo, const PatchSplitPlan& plan,
+                                               std::vector<std::array<std::vector<int>, 4>>* meshSides) {
+  if (meshSides) meshSides->clear();
   std::vector<int> cuts = edgeCut;
   int id = 0;
   for (int c : cuts) id = std::max(id, c + 1);
@@ -421,6 +423,20 @@ Result<std::vector<QuadRegion>> subQuadRegions(const TriMesh& mesh, const std::v
     for (int a = 0; a < 4; ++a) turns += nodes[(a + 1) % 4] < nodes[a];
     if (turns != 1) return Status::infeasible("quad subdivision: spokes out of order");
     out.push_back(toQuadRegion(mesh, q, nodes));
+    if (meshSides) {
+      std::array<std::vector<int>, 4> ms;
+      const int L = static_cast<int>(q.loop.size());
+      for (int a = 0; a < 4; ++a) {
+        int i = q.nodes[nodes[a]].loopIndex;
+        const int b = q.nodes[nodes[(a + 1) % 4]].loopIndex;
+        ms[a].push_back(q.loop[i]);
+        do {
+          i = (i + 1) % L;
+          ms[a].push_back(q.loop[i]);
+        } while (i != b);
+      }
+      meshSides->push_back(std::move(ms));
+    }
   }
   // Every face of the patch is in one of the sub-quads.
   size_t faces = 0;

@@ -46,10 +46,12 @@ std::vector<PatchSplitPlan> planQuadSubdivision(const TriMesh& mesh, const std::
                                                 std::vector<std::string>* failures = nullptr);
 
 /// The sub-quads of a plan as quad regions (the virtual subdivision of Section 3.3): the patch
-/// cut along the spokes. Fails (kInfeasible) if the spokes do not cut it into the expected quads.
+/// cut along the spokes. `meshSides`, if given, receives each sub-quad's sides as mesh vertex
+/// chains. Fails (kInfeasible) if the spokes do not cut it into the expected quads.
 Result<std::vector<QuadRegion>> subQuadRegions(const TriMesh& mesh, const std::vector<int>& edgeCut,
                                                const std::vector<char>& surfaceCorners,
-                                               const LayoutTopology& topo, const PatchSplitPlan& plan);
+                                               const LayoutTopology& topo, const PatchSplitPlan& plan,
+                                               std::vector<std::array<std::vector<int>, 4>>* meshSides = nullptr);
 
 /// Marks the spokes of a plan as cuts with path id `pathId` (the edges between consecutive
 /// vertices of each spoke).

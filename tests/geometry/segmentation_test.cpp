@@ -39,7 +39,9 @@ void expectValidLayout(const PatchLayout& layout) {
         ASSERT_TRUE(f.is_valid());
         EXPECT_EQ(layout.facePatch[f.idx()], p.id);
         auto g = m.opposite_face_handle(h);
-        if (g.is_valid()) EXPECT_NE(layout.facePatch[g.idx()], p.id);
+        if (g.is_valid()) {
+          EXPECT_NE(layout.facePatch[g.idx()], p.id);
+        }
       }
     }
     EXPECT_TRUE(std::isfinite(p.deltaB));
