@@ -3,6 +3,7 @@ add_executable(rotpatch
   main.cpp
   cli_common.cpp
   cmd_example.cpp
+  cmd_fit.cpp
   cmd_info.cpp
 )
 target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11

@@ -9,6 +9,7 @@ namespace rotpatch::cli {
 int& exitCode();
 
 void registerExample(CLI::App& app);
+void registerFit(CLI::App& app);
 void registerInfo(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.add_flag("-q,--quiet", globalOptions().quiet, "No progress or warnings on stderr");
   registerExample(app);
+  registerFit(app);
   registerInfo(app);
   try {
     app.parse(argc, argv);

@@ -11,6 +11,7 @@ add_library(rotpatch_geometry
   patch_fit.cpp
   polygon_soup.cpp
   profile_fit.cpp
+  quad_region.cpp
   remesh.cpp
   rotational_patch.cpp
 )

@@ -19,6 +19,7 @@ add_executable(geometry_tests
   geometry/mesh_io_test.cpp
   geometry/patch_fit_test.cpp
   geometry/profile_fit_test.cpp
+  geometry/quad_region_test.cpp
   geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
 )
@@ -28,9 +29,11 @@ rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
 )
-target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support)
+target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
+  nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

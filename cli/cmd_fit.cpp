@@ -1,0 +1,212 @@
+// rotpatch fit MESH [--corners a,b,c,d] [--json]: the similarity metrics of paper Section 3.1
+// for a whole surface: delta_g with its axis and the axis uniqueness u, and, for a disk with four
+// corners, delta_b with its best-fit untrimmed rotational patch.
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "geometry/input_surface.h"
+#include "geometry/patch_fit.h"
+#include "geometry/profile_fit.h"
+#include "geometry/quad_region.h"
+
+namespace rotpatch::cli {
+
+namespace {
+
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// "a,b,c,d" as four integers; false if malformed.
+bool parseCorners(const std::string& s, std::array<long, 4>& out) {
+  std::stringstream in(s);
+  std::string item;
+  int k = 0;
+  while (std::getline(in, item, ',')) {
+    if (k >= 4 || item.empty()) return false;
+    size_t used = 0;
+    try {
+      out[k] = std::stol(item, &used);
+    } catch (const std::exception&) {
+      return false;
+    }
+    if (used != item.size()) return false;
+    ++k;
+  }
+  return k == 4;
+}
+
+}  // namespace
+
+void registerFit(CLI::App& app) {
+  struct Opts {
+    std::string mesh;
+    std::string corners;
+    bool largest = false;
+    bool json = false;
+  };
+  auto opts = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand(
+      "fit",
+      "Fit the surface by a rotational surface and, if it is a disk with four corners, by an "
+      "untrimmed rotational patch (paper Section 3.1). Prints delta_g (mean squared distance of "
+      "the vertices to the fitted surface of revolution), its axis and the axis uniqueness u, "
+      "and delta_b (mean squared distance of a 6 x 6 grid of patch samples to the surface) with "
+      "the patch. delta values are in normalised units (longest bounding-box edge 1); the axis "
+      "and the patch are in the input's units. Writes no files.");
+  cmd->add_option("mesh", opts->mesh, "Input surface (OBJ, PLY, OFF or STL)")->required();
+  cmd->add_option("--corners", opts->corners,
+                  "The patch corners as four 0-based vertex indices of the input file, "
+                  "comma-separated (a,b,c,d), in order along the boundary (either direction). "
+                  "Default: the four sharpest turns of the boundary (each at least 20 degrees); "
+                  "without four such corners only delta_g is reported");
+  cmd->add_flag("--largest-component", opts->largest,
+                "Keep the largest connected component instead of rejecting several");
+  cmd->add_flag("--json", opts->json,
+                "Print one JSON object on stdout (see docs/formats.md) instead of text");
+  cmd->callback([opts] {
+    const std::string& file = opts->mesh;
+    std::array<long, 4> given{};
+    const bool haveCorners = !opts->corners.empty();
+    if (haveCorners && !parseCorners(opts->corners, given)) {
+      exitCode() = reportFailure(Status::invalidInput(
+          file + ": --corners must be four comma-separated vertex indices, got '" + opts->corners + "'"));
+      return;
+    }
+    SurfaceCheckOptions check;
+    check.largestComponent = opts->largest;
+    auto in = loadInputSurface(file, check);
+    if (!in) {
+      exitCode() = reportFailure(in.status());
+      return;
+    }
+    const Normalization& tf = in->transform;
+    const TriMesh& mesh = in->mesh;
+
+    // Corners: input indices through the repair's vertex map, or detected.
+    const auto& vmap = in->report.vertexMap;
+    std::array<int, 4> corners{};
+    bool haveQuad = false;
+    std::string cornerNote;
+    if (haveCorners) {
+      for (int k = 0; k < 4; ++k) {
+        const long c = given[k];
+        if (c < 0 || c >= static_cast<long>(vmap.size())) {
+          exitCode() = reportFailure(Status::invalidInput(
+              file + ": corner " + std::to_string(c) + " is not a vertex index (0 to " +
+              std::to_string(vmap.size() - 1) + ")"));
+          return;
+        }
+        if (vmap[c] < 0) {
+          exitCode() = reportFailure(Status::invalidInput(
+              file + ": corner " + std::to_string(c) + " was removed by the repair (unused vertex)"));
+          return;
+        }
+        corners[k] = vmap[c];
+      }
+      haveQuad = true;
+    } else {
+      auto detected = detectCorners(mesh);
+      if (detected) {
+        corners = *detected;
+        haveQuad = true;
+      } else {
+        cornerNote = detected.status().message();
+      }
+    }
+    QuadRegion region;
+    std::array<int, 4> ordered{};
+    if (haveQuad) {
+      auto q = makeQuadRegion(mesh, corners, &ordered);
+      if (!q) {
+        if (haveCorners) {
+          exitCode() = reportFailure(Status::invalidInput(file + ": --corners: " + q.status().message()));
+          return;
+        }
+        haveQuad = false;
+        cornerNote = q.status().message();
+      } else {
+        region = std::move(q.value());
+      }
+    }
+
+    // The input is accepted: now the repair's warnings (a rejection prints its one line only).
+    for (const auto& w : in->report.warnings) warn(w);
+
+    // delta_g, the axis and u on the whole surface (normalised units).
+    GeneralFitOptions go;
+    go.uniqueness = true;
+    const GeneralFit g = fitGeneral(makeGeneralFitInput(mesh), go);
+    nlohmann::json j;
+    j["file"] = file;
+    j["delta_g"] = g.axis.valid ? nlohmann::json(g.deltaG) : nlohmann::json(nullptr);
+    if (g.axis.valid) {
+      // The point of the axis nearest the centre of the bounding box, in input units.
+      j["axis"] = {{"point", vec(tf.toInput(g.axis.axis.project(Vec3::Zero())))},
+                   {"direction", vec(g.axis.axis.direction)}};
+      j["uniqueness"] = g.uniqueness;
+    }
+
+    std::string patchNote;
+    if (haveQuad) {
+      auto p = fitPatch(region);
+      if (!p) {
+        patchNote = p.status().message();
+      } else {
+        const RotationalPatch& rp = p->patch;
+        // Input index of each corner: the first input vertex the repair mapped to it.
+        nlohmann::json cj = nlohmann::json::array();
+        for (int k = 0; k < 4; ++k) {
+          long id = -1;
+          for (size_t i = 0; i < vmap.size() && id < 0; ++i)
+            if (vmap[i] == ordered[k]) id = static_cast<long>(i);
+          cj.push_back(id);
+        }
+        j["corners"] = cj;
+        j["delta_b"] = p->deltaB;
+        j["delta_b_other_orientation"] = p->deltaBOther;
+        nlohmann::json ctrl = nlohmann::json::array();
+        const MatX3& c = rp.profile.controlPoints();
+        for (int i = 0; i < c.rows(); ++i) ctrl.push_back(vec(tf.toInput(c.row(i).transpose())));
+        j["patch"] = {{"axis_point", vec(tf.toInput(Line3{rp.axisPoint, rp.axisDir}.project(Vec3::Zero())))},
+                      {"axis_direction", vec(rp.axisDir)},
+                      {"angle0", rp.angle0},
+                      {"angle1", rp.angle1},
+                      {"profile_control_points", ctrl},
+                      {"orientation", p->orientation}};
+      }
+    }
+    if (!patchNote.empty()) cornerNote = patchNote;
+    if (!haveQuad || !patchNote.empty()) j["patch_note"] = cornerNote;
+
+    if (opts->json) {
+      std::cout << j.dump(2) << std::endl;
+      return;
+    }
+    std::cout << file << ":\n";
+    if (!g.axis.valid) {
+      std::cout << "  delta_g: not defined (the face normals do not determine an axis)\n";
+    } else {
+      const Vec3 pt = tf.toInput(g.axis.axis.project(Vec3::Zero()));
+      std::cout << "  delta_g = " << g.deltaG << " (normalised units)\n"
+                << "  axis: point " << pt.transpose() << ", direction "
+                << g.axis.axis.direction.transpose() << " (input units)\n"
+                << "  uniqueness u = " << g.uniqueness << "\n";
+    }
+    if (j.contains("delta_b")) {
+      std::cout << "  corners (input vertex indices): " << j["corners"].dump() << "\n"
+                << "  delta_b = " << j["delta_b"].get<double>() << " (normalised units; other "
+                << "orientation " << j["delta_b_other_orientation"].get<double>() << ")\n"
+                << "  patch: axis point " << j["patch"]["axis_point"].dump() << ", direction "
+                << j["patch"]["axis_direction"].dump() << ", angles " << j["patch"]["angle0"].get<double>()
+                << " to " << j["patch"]["angle1"].get<double>() << " rad, profile control points "
+                << j["patch"]["profile_control_points"].dump() << "\n";
+    } else {
+      std::cout << "  delta_b: not computed (" << cornerNote << ")\n";
+    }
+  });
+}
+
+}  // namespace rotpatch::cli
