@@ -4,21 +4,21 @@
 // time of the thread (the machine is shared).
 
 #include <algorithm>
-#include <ctime>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <deque>
 #include <string>
 #include <vector>
 
+#include "examples/generators/quad_region.h"
 #include "examples/generators/sampling.h"
 #include "examples/generators/surfaces.h"
 #include "geometry/normalization.h"
-#include "geometry/polygon_soup.h"
 #include "geometry/patch_fit.h"
+#include "geometry/polygon_soup.h"
 #include "geometry/profile_fit.h"
 #include "geometry/remesh.h"
-#include "examples/generators/quad_region.h"
 
 using namespace rotpatch;
 
@@ -103,10 +103,10 @@ void benchDeltaG() {
     t1 = Clock::now();
     ratesU.push_back(regions.size() / seconds(t0, t1));
   }
-  std::printf("delta_g, 200-vertex regions (%zu regions, mean %.0f vertices): median %.0f fits/s"
-              " (%.3f ms/fit); with uniqueness u: %.0f fits/s\n",
-              regions.size(), nVert / regions.size(), median(rates), 1e3 / median(rates),
-              median(ratesU));
+  std::printf(
+      "delta_g, 200-vertex regions (%zu regions, mean %.0f vertices): median %.0f fits/s"
+      " (%.3f ms/fit); with uniqueness u: %.0f fits/s\n",
+      regions.size(), nVert / regions.size(), median(rates), 1e3 / median(rates), median(ratesU));
 
   const GeneralFitInput whole = makeGeneralFitInput(mesh);
   std::vector<double> times;
@@ -125,9 +125,12 @@ void benchDeltaB() {
   // 500-vertex quad regions (a 21 x 22 jittered grid of 506 vertices): exact rotational patches
   // (planar and 3D 4-point profiles) and free-form pieces, each after a rigid motion.
   std::vector<std::pair<std::string, examples::SurfaceFn>> pieces;
-  const RotationalPatch planar = examples::bsplinePatch(false), spatial = examples::bsplinePatch(true);
-  pieces.push_back({"exact planar-profile patch", [planar](double u, double v) { return planar.point(u, v); }});
-  pieces.push_back({"exact 3D-profile patch", [spatial](double u, double v) { return spatial.point(u, v); }});
+  const RotationalPatch planar = examples::bsplinePatch(false),
+                        spatial = examples::bsplinePatch(true);
+  pieces.push_back(
+      {"exact planar-profile patch", [planar](double u, double v) { return planar.point(u, v); }});
+  pieces.push_back(
+      {"exact 3D-profile patch", [spatial](double u, double v) { return spatial.point(u, v); }});
   pieces.push_back({"wave roof piece", examples::waveRoof()});
   pieces.push_back({"egg crate piece", examples::eggCrate()});
   for (const auto& [name, f] : pieces) {
@@ -140,9 +143,11 @@ void benchDeltaB() {
       QuadRegion q = examples::sampleQuadRegion(f, g);
       examples::applyMotion(q, examples::randomRigidMotion(seed));
       std::vector<Vec3> pts;
-      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i) pts.push_back(q.vertices.row(i).transpose());
+      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i)
+        pts.push_back(q.vertices.row(i).transpose());
       const Normalization n = Normalization::fromPoints(pts);
-      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i) q.vertices.row(i) = n.toNormalized(pts[i]).transpose();
+      for (Eigen::Index i = 0; i < q.vertices.rows(); ++i)
+        q.vertices.row(i) = n.toNormalized(pts[i]).transpose();
       regions.push_back(std::move(q));
     }
     std::vector<double> times;
@@ -154,10 +159,11 @@ void benchDeltaB() {
         times.push_back(Clock::now() - t0);
         if (r.isOk()) db = std::max(db, r->deltaB);
       }
-    std::printf("delta_b, %s (%d vertices, %d faces, both orientations): median %.2f ms/fit "
-                "(%.0f fits/s), largest delta_b %.2e\n",
-                name.c_str(), static_cast<int>(regions[0].vertices.rows()),
-                static_cast<int>(regions[0].faces.rows()), 1e3 * median(times), 1.0 / median(times), db);
+    std::printf(
+        "delta_b, %s (%d vertices, %d faces, both orientations): median %.2f ms/fit "
+        "(%.0f fits/s), largest delta_b %.2e\n",
+        name.c_str(), static_cast<int>(regions[0].vertices.rows()),
+        static_cast<int>(regions[0].faces.rows()), 1e3 * median(times), 1.0 / median(times), db);
   }
 }
 
@@ -166,7 +172,8 @@ void benchRemesh() {
   // remeshed to the default target (about 7,000 triangles).
   examples::GridOptions g;
   g.nu = g.nv = 224;
-  const TriMesh input = normalisedMesh(examples::sampleSurface(examples::planarProfileSurface().fn(), g));
+  const TriMesh input =
+      normalisedMesh(examples::sampleSurface(examples::planarProfileSurface().fn(), g));
   std::vector<double> times;
   RemeshReport rep;
   for (int run = 0; run < 3; ++run) {
@@ -181,10 +188,11 @@ void benchRemesh() {
   const double t0 = Clock::now();
   remesh(m, {}, &rep);
   const double withHausdorff = Clock::now() - t0;
-  std::printf("remesh, %d triangles -> %d triangles (target edge %.4f): median %.2f s; with the "
-              "Hausdorff distance (%.2e in / %.2e out, normalised units) %.2f s\n",
-              rep.inputTriangles, rep.outputTriangles, rep.targetEdgeLength, median(times),
-              rep.hausdorffInputToOutput, rep.hausdorffOutputToInput, withHausdorff);
+  std::printf(
+      "remesh, %d triangles -> %d triangles (target edge %.4f): median %.2f s; with the "
+      "Hausdorff distance (%.2e in / %.2e out, normalised units) %.2f s\n",
+      rep.inputTriangles, rep.outputTriangles, rep.targetEdgeLength, median(times),
+      rep.hausdorffInputToOutput, rep.hausdorffOutputToInput, withHausdorff);
 }
 
 }  // namespace

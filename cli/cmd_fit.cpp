@@ -72,7 +72,8 @@ void registerFit(CLI::App& app) {
     const bool haveCorners = !opts->corners.empty();
     if (haveCorners && !parseCorners(opts->corners, given)) {
       exitCode() = reportFailure(Status::invalidInput(
-          file + ": --corners must be four comma-separated vertex indices, got '" + opts->corners + "'"));
+          file + ": --corners must be four comma-separated vertex indices, got '" + opts->corners +
+          "'"));
       return;
     }
     SurfaceCheckOptions check;
@@ -94,14 +95,15 @@ void registerFit(CLI::App& app) {
       for (int k = 0; k < 4; ++k) {
         const long c = given[k];
         if (c < 0 || c >= static_cast<long>(vmap.size())) {
-          exitCode() = reportFailure(Status::invalidInput(
-              file + ": corner " + std::to_string(c) + " is not a vertex index (0 to " +
-              std::to_string(vmap.size() - 1) + ")"));
+          exitCode() = reportFailure(Status::invalidInput(file + ": corner " + std::to_string(c) +
+                                                          " is not a vertex index (0 to " +
+                                                          std::to_string(vmap.size() - 1) + ")"));
           return;
         }
         if (vmap[c] < 0) {
-          exitCode() = reportFailure(Status::invalidInput(
-              file + ": corner " + std::to_string(c) + " was removed by the repair (unused vertex)"));
+          exitCode() =
+              reportFailure(Status::invalidInput(file + ": corner " + std::to_string(c) +
+                                                 " was removed by the repair (unused vertex)"));
           return;
         }
         corners[k] = vmap[c];
@@ -122,7 +124,8 @@ void registerFit(CLI::App& app) {
       auto q = makeQuadRegion(mesh, corners, &ordered);
       if (!q) {
         if (haveCorners) {
-          exitCode() = reportFailure(Status::invalidInput(file + ": --corners: " + q.status().message()));
+          exitCode() =
+              reportFailure(Status::invalidInput(file + ": --corners: " + q.status().message()));
           return;
         }
         haveQuad = false;
@@ -170,12 +173,13 @@ void registerFit(CLI::App& app) {
         nlohmann::json ctrl = nlohmann::json::array();
         const MatX3& c = rp.profile.controlPoints();
         for (int i = 0; i < c.rows(); ++i) ctrl.push_back(vec(tf.toInput(c.row(i).transpose())));
-        j["patch"] = {{"axis_point", vec(tf.toInput(Line3{rp.axisPoint, rp.axisDir}.project(Vec3::Zero())))},
-                      {"axis_direction", vec(rp.axisDir)},
-                      {"angle0", rp.angle0},
-                      {"angle1", rp.angle1},
-                      {"profile_control_points", ctrl},
-                      {"orientation", p->orientation}};
+        j["patch"] = {
+            {"axis_point", vec(tf.toInput(Line3{rp.axisPoint, rp.axisDir}.project(Vec3::Zero())))},
+            {"axis_direction", vec(rp.axisDir)},
+            {"angle0", rp.angle0},
+            {"angle1", rp.angle1},
+            {"profile_control_points", ctrl},
+            {"orientation", p->orientation}};
       }
     }
     if (!patchNote.empty()) cornerNote = patchNote;
@@ -200,8 +204,9 @@ void registerFit(CLI::App& app) {
                 << "  delta_b = " << j["delta_b"].get<double>() << " (normalised units; other "
                 << "orientation " << j["delta_b_other_orientation"].get<double>() << ")\n"
                 << "  patch: axis point " << j["patch"]["axis_point"].dump() << ", direction "
-                << j["patch"]["axis_direction"].dump() << ", angles " << j["patch"]["angle0"].get<double>()
-                << " to " << j["patch"]["angle1"].get<double>() << " rad, profile control points "
+                << j["patch"]["axis_direction"].dump() << ", angles "
+                << j["patch"]["angle0"].get<double>() << " to "
+                << j["patch"]["angle1"].get<double>() << " rad, profile control points "
                 << j["patch"]["profile_control_points"].dump() << "\n";
     } else {
       std::cout << "  delta_b: not computed (" << cornerNote << ")\n";

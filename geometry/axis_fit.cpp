@@ -17,11 +17,11 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 // region (F_axis is divided by the number of lines there).
 struct AxisSystem {
   Vec3 origin = Vec3::Zero();
-  double scale = 1.0;        // internal = (input - origin) / scale
-  Mat6 M = Mat6::Zero();     // (1/N) sum q_i q_i^T, q_i = (n_bar_i, n_i)
-  Mat3 Cpinv = Mat3::Zero(); // pseudo-inverse of the x_bar block C = (1/N) sum n_i n_i^T
-  Mat3 Cnull = Mat3::Zero(); // projector onto the (numerical) null space of C
-  Mat3 S = Mat3::Zero();     // Schur complement A - B C^+ B^T (the reduced pencil of Eq. 1-2)
+  double scale = 1.0;         // internal = (input - origin) / scale
+  Mat6 M = Mat6::Zero();      // (1/N) sum q_i q_i^T, q_i = (n_bar_i, n_i)
+  Mat3 Cpinv = Mat3::Zero();  // pseudo-inverse of the x_bar block C = (1/N) sum n_i n_i^T
+  Mat3 Cnull = Mat3::Zero();  // projector onto the (numerical) null space of C
+  Mat3 S = Mat3::Zero();      // Schur complement A - B C^+ B^T (the reduced pencil of Eq. 1-2)
   Vec3 meanNormal = Vec3::Zero();
   int n = 0;
 };
@@ -60,8 +60,10 @@ bool buildSystem(const MatX3& centers, const MatX3& normals, AxisSystem& sys) {
   for (int k = 0; k < 3; ++k) {
     const Vec3 v = ec.eigenvectors().col(k);
     const double l = ec.eigenvalues()[k];
-    if (l > 1e-10 * cmax) sys.Cpinv += v * v.transpose() / l;
-    else sys.Cnull += v * v.transpose();
+    if (l > 1e-10 * cmax)
+      sys.Cpinv += v * v.transpose() / l;
+    else
+      sys.Cnull += v * v.transpose();
   }
   sys.S = A - B * sys.Cpinv * B.transpose();
   sys.S = 0.5 * (sys.S + sys.S.transpose()).eval();
@@ -75,8 +77,7 @@ Vec3 bestMoment(const AxisSystem& sys, const Vec3& x) {
 
 // The penalty objective of Eq. 1-3 in the internal frame, its gradient and a positive
 // semi-definite (Gauss-Newton) part of its Hessian.
-double penaltyObjective(const AxisSystem& sys, double w, const Vec6& X, Vec6* grad,
-                        Mat6* hessPsd) {
+double penaltyObjective(const AxisSystem& sys, double w, const Vec6& X, Vec6* grad, Mat6* hessPsd) {
   const Vec3 x = X.head<3>(), xb = X.tail<3>();
   const Vec6 MX = sys.M * X;
   const double c1 = x.squaredNorm() - 1.0, c2 = x.dot(xb);

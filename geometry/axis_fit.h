@@ -16,10 +16,10 @@ struct AxisFitOptions {
 
 /// Result of fitAxis.
 struct AxisFit {
-  Line3 axis;                       ///< the fitted axis (a valid line)
-  double residual = 0.0;            ///< F_axis of Eq. 1 at the solution (|x| = 1)
+  Line3 axis;             ///< the fitted axis (a valid line)
+  double residual = 0.0;  ///< F_axis of Eq. 1 at the solution (|x| = 1)
   Eigen::Matrix<double, 6, 1> plucker = Eigen::Matrix<double, 6, 1>::Zero();  ///< (x, x_bar)
-  bool valid = false;               ///< false if the normal lines do not determine a line
+  bool valid = false;  ///< false if the normal lines do not determine a line
 };
 
 /// Fits the axis to the normal lines through `centers` along unit `normals` (#N x 3 each, any
@@ -35,13 +35,13 @@ AxisFit fitAxis(const MatX3& centers, const MatX3& normals, const AxisFitOptions
 /// non-trivial eigenvalues of Eq. 1-2, each made a valid line (Eq. 3) and refined. The first is
 /// the best-fit axis (the same as fitAxis). The other two are saddle points of Eq. 1, which a
 /// descent would slide to the first: they keep their eigenvector's direction and take the best
-/// moment orthogonal to it (Eq. 1 minimised subject to Eq. 3, closed form). Where the normal lines leave the position of axis 2
-/// or 3 free (all normals perpendicular to a common direction, so that moving the line does not
-/// change Eq. 1) and the free motion runs along the normals, the line is a focal line of zero
-/// curvature and is placed at infinity (10^6 region radii away, in front of the surface); this
-/// makes every typical axis of a plane fit well (u small), while the free motions of a
-/// cylinder's other axes, across the normals, keep them through the region (u large).
-/// Invalid input (fewer than 2 lines) gives three default lines.
+/// moment orthogonal to it (Eq. 1 minimised subject to Eq. 3, closed form). Where the normal lines
+/// leave the position of axis 2 or 3 free (all normals perpendicular to a common direction, so that
+/// moving the line does not change Eq. 1) and the free motion runs along the normals, the line is a
+/// focal line of zero curvature and is placed at infinity (10^6 region radii away, in front of the
+/// surface); this makes every typical axis of a plane fit well (u small), while the free motions of
+/// a cylinder's other axes, across the normals, keep them through the region (u large). Invalid
+/// input (fewer than 2 lines) gives three default lines.
 std::array<Line3, 3> typicalAxes(const MatX3& centers, const MatX3& normals,
                                  const AxisFitOptions& options = {});
 

@@ -100,7 +100,8 @@ bool TriangleSet::empty() const { return impl_->triangles.empty(); }
 int TriangleSet::size() const { return static_cast<int>(impl_->triangles.size()); }
 
 SurfaceHit TriangleSet::closest(const Vec3& p) const {
-  if (empty()) return SurfaceHit{Vec3::Zero(), -1, Vec3::Zero(), std::numeric_limits<double>::infinity()};
+  if (empty())
+    return SurfaceHit{Vec3::Zero(), -1, Vec3::Zero(), std::numeric_limits<double>::infinity()};
   const auto r = impl_->tree.closest_point_and_primitive(toPoint(p));
   return impl_->hit(p, r.first, r.second);
 }
@@ -122,7 +123,8 @@ SurfaceHit TriangleSet::closest(const Vec3& p, const SurfaceHit& hint) const {
   const Triangle& t = *tri;
   const Vec3 b = closestBarycentric(p, toVec(t[0]), toVec(t[1]), toVec(t[2]));
   const Vec3 start = b[0] * toVec(t[0]) + b[1] * toVec(t[1]) + b[2] * toVec(t[2]);
-  const auto r = impl_->tree.closest_point_and_primitive(toPoint(p), std::make_pair(toPoint(start), tri));
+  const auto r =
+      impl_->tree.closest_point_and_primitive(toPoint(p), std::make_pair(toPoint(start), tri));
   return impl_->hit(p, r.first, r.second);
 }
 

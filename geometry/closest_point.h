@@ -13,9 +13,9 @@ namespace rotpatch {
 /// The closest point of a triangle set to a query point.
 struct SurfaceHit {
   Vec3 point = Vec3::Zero();
-  int face = -1;                          ///< the triangle's id (see TriangleSet), -1 if empty
-  Vec3 barycentric = Vec3::Zero();        ///< point = sum_i barycentric[i] * corner i of the face
-  double squaredDistance = 0.0;           ///< |query - point|^2
+  int face = -1;                    ///< the triangle's id (see TriangleSet), -1 if empty
+  Vec3 barycentric = Vec3::Zero();  ///< point = sum_i barycentric[i] * corner i of the face
+  double squaredDistance = 0.0;     ///< |query - point|^2
 };
 
 /// A fixed set of triangles with an AABB tree, built once (O(n log n)) and queried many times
@@ -61,9 +61,9 @@ Vec3 closestBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3&
 /// The closest point of a polyline to a query point.
 struct PolylineHit {
   Vec3 point = Vec3::Zero();
-  int segment = -1;          ///< segment i runs from vertex i to i + 1; -1 for an empty polyline
-  double t = 0.0;            ///< position on the segment, in [0, 1]
-  double arcLength = 0.0;    ///< arc length from vertex 0 to the point
+  int segment = -1;        ///< segment i runs from vertex i to i + 1; -1 for an empty polyline
+  double t = 0.0;          ///< position on the segment, in [0, 1]
+  double arcLength = 0.0;  ///< arc length from vertex 0 to the point
   double squaredDistance = 0.0;
 };
 

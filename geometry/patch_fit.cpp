@@ -261,7 +261,7 @@ double angleAbout(const Vec3& a, const Vec3& x, const Vec3& y) {
 
 // One orientation: corners and sides in patch order (see PatchFit::orientation).
 struct OrientedSides {
-  Vec3 corner[4];        // P(0,0), P(1,0), P(1,1), P(0,1)
+  Vec3 corner[4];           // P(0,0), P(1,0), P(1,1), P(0,1)
   const Polyline* edge[4];  // v = 0, u = 1, v = 1, u = 0 (each in its own direction)
   std::vector<Vec3> arcA, arcC, profD, profB;  // v = 0 and v = 1 arcs, u = 0 and u = 1 profiles,
                                                // each from its v (or u) = 0 end
@@ -320,7 +320,8 @@ class PatchFitter {
  private:
   OrientedSides orient(int o) const {
     OrientedSides os;
-    for (int k = 0; k < 4; ++k) os.corner[k] = region_.vertices.row(region_.sides[(o + k) % 4].front()).transpose();
+    for (int k = 0; k < 4; ++k)
+      os.corner[k] = region_.vertices.row(region_.sides[(o + k) % 4].front()).transpose();
     for (int k = 0; k < 4; ++k) os.edge[k] = &sides_[(o + k) % 4];
     os.arcA = chain(region_, o % 4, false);
     os.profB = chain(region_, (o + 1) % 4, false);
@@ -348,7 +349,8 @@ class PatchFitter {
       const PolylineHit h = side->nearest(p);
       tgt[k] = h.point;
       if (W && h.segment >= 0 && side->numVertices() > 1) {
-        Vec3 t = side->vertices().row(h.segment + 1).transpose() - side->vertices().row(h.segment).transpose();
+        Vec3 t = side->vertices().row(h.segment + 1).transpose() -
+                 side->vertices().row(h.segment).transpose();
         if (t.norm() > 0) {
           t.normalize();
           (*W)[k] = Mat3::Identity() - (1.0 - kSlide) * t * t.transpose();
@@ -402,7 +404,8 @@ class PatchFitter {
   }
 
   // Arc state from an axis (c, a) (or a translation when straight) for the orientation.
-  bool arcFromAxis(const OrientedSides& os, bool straight, const Vec3& c, Vec3 a, ArcState& st) const {
+  bool arcFromAxis(const OrientedSides& os, bool straight, const Vec3& c, Vec3 a,
+                   ArcState& st) const {
     st.base.r = atFraction(os.profD, 0.5);
     const Vec3 chordA = os.corner[1] - os.corner[0], chordC = os.corner[2] - os.corner[3];
     if (straight) {
@@ -541,7 +544,7 @@ class PatchFitter {
     targets(os, pos, tgt, &W);
     double delta = meanSquared(pos, tgt);
     double ws = options_.ws;
-      for (int outer = 0; outer < options_.outerIterations; ++outer) {
+    for (int outer = 0; outer < options_.outerIterations; ++outer) {
       for (size_t k = 0; k < costs.size(); ++k) {
         costs[k]->target = tgt[k];
         costs[k]->W = W[k];
@@ -601,7 +604,8 @@ Status validate(const QuadRegion& q, const PatchFitOptions& o) {
     const auto& s = q.sides[k];
     if (s.size() < 2) return bad("side " + std::to_string(k) + " has fewer than 2 vertices");
     for (int id : s)
-      if (id < 0 || id >= nv) return bad("side " + std::to_string(k) + ": vertex index out of range");
+      if (id < 0 || id >= nv)
+        return bad("side " + std::to_string(k) + ": vertex index out of range");
     if (s.back() != q.sides[(k + 1) % 4].front())
       return bad("side " + std::to_string(k) + " does not end where side " +
                  std::to_string((k + 1) % 4) + " starts");
@@ -624,11 +628,16 @@ double fitWith(PatchFitter& f, int o, RotationalPatch& p) {
 
 double fitOrientation(PatchFitter& f, int m, int o, RotationalPatch& p) {
   switch (m) {
-    case 4: return fitWith<4>(f, o, p);
-    case 5: return fitWith<5>(f, o, p);
-    case 6: return fitWith<6>(f, o, p);
-    case 7: return fitWith<7>(f, o, p);
-    default: return fitWith<8>(f, o, p);
+    case 4:
+      return fitWith<4>(f, o, p);
+    case 5:
+      return fitWith<5>(f, o, p);
+    case 6:
+      return fitWith<6>(f, o, p);
+    case 7:
+      return fitWith<7>(f, o, p);
+    default:
+      return fitWith<8>(f, o, p);
   }
 }
 

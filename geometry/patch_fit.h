@@ -13,26 +13,26 @@ namespace rotpatch {
 /// counter-clockwise seen from the side the face normals point to; side k runs from c_k to
 /// c_{k+1} and sides[k].back() == sides[(k + 1) % 4].front().
 struct QuadRegion {
-  MatX3 vertices;                          ///< #V x 3
+  MatX3 vertices;                               ///< #V x 3
   Eigen::Matrix<int, Eigen::Dynamic, 3> faces;  ///< #F x 3, indices into vertices
-  std::array<std::vector<int>, 4> sides;   ///< vertex chains, corner to corner, inclusive
+  std::array<std::vector<int>, 4> sides;        ///< vertex chains, corner to corner, inclusive
 };
 
 /// Options of fitPatch; defaults are the paper's (Section 3.1.2).
 struct PatchFitOptions {
   int profileControlPoints = 4;
-  int nu = 5;                 ///< samples (nu + 1) along u
-  int nv = 5;                 ///< samples (nv + 1) along v
-  double ws = 0.01;           ///< smoothness weight of the profile (Eq. 7)
+  int nu = 5;        ///< samples (nu + 1) along u
+  int nv = 5;        ///< samples (nv + 1) along v
+  double ws = 0.01;  ///< smoothness weight of the profile (Eq. 7)
   /// The smoothness weight is multiplied by this after each outer iteration (a continuation:
   /// Eq. 7 as written regularises the first solves, while the targets are far, and then fades,
   /// so that the converged patch is not pulled off an exact fit; with the weight held at 0.01 an
   /// exact patch keeps delta_b ~ 5e-6 of its size squared). 1 keeps the paper's constant weight.
   double smoothnessDecay = 0.1;
-  int outerIterations = 16;   ///< target updates (closest points), each followed by a solve
-  int solverIterations = 3;   ///< Levenberg-Marquardt iterations of each solve
-  int minOuterIterations = 3; ///< outer iterations before the tolerance may stop the loop
-  double tolerance = 1e-4;    ///< stop when delta_b changes less than this (relative)
+  int outerIterations = 16;      ///< target updates (closest points), each followed by a solve
+  int solverIterations = 3;      ///< Levenberg-Marquardt iterations of each solve
+  int minOuterIterations = 3;    ///< outer iterations before the tolerance may stop the loop
+  double tolerance = 1e-4;       ///< stop when delta_b changes less than this (relative)
   bool bothOrientations = true;  ///< try both assignments of arcs to sides, keep the better
 };
 
@@ -43,7 +43,7 @@ struct PatchFit {
   /// P(0,1) = c0 (u along side 1). Either way du x dv agrees with the face normals.
   RotationalPatch patch;
   int orientation = 0;
-  double deltaB = 0.0;     ///< mean squared distance of the samples to their targets
+  double deltaB = 0.0;       ///< mean squared distance of the samples to their targets
   double deltaBOther = 0.0;  ///< the same for the other orientation (if tried)
 };
 

@@ -82,7 +82,8 @@ inline void closestFoot(const Ctrl2& c, const Vec2& x, Foot& f) {
     const double dist0 = r.squaredNorm();
     evalFoot(c, tn, g);
     // Keep the step a descent of the squared distance.
-    for (int h = 0; h < 8 && (g.P - x).squaredNorm() > dist0; ++h) evalFoot(c, 0.5 * (f.t + g.t), g);
+    for (int h = 0; h < 8 && (g.P - x).squaredNorm() > dist0; ++h)
+      evalFoot(c, 0.5 * (f.t + g.t), g);
     if ((g.P - x).squaredNorm() > dist0) break;
     const bool done = std::abs(g.t - f.t) < 1e-9;
     f = g;
@@ -92,8 +93,8 @@ inline void closestFoot(const Ctrl2& c, const Vec2& x, Foot& f) {
 
 // Adds (w w^T) (x) E to the 8 x 8 block of the four control points of w (unknowns interleaved
 // x, y), and w_i * e to the right-hand side: the quadratic form of a term |E^(1/2) (P(c) - X)|^2.
-inline void addBlock(System& A, Rhs& rhs, int first, const double w[4],
-                     const Eigen::Matrix2d& E, const Vec2& e) {
+inline void addBlock(System& A, Rhs& rhs, int first, const double w[4], const Eigen::Matrix2d& E,
+                     const Vec2& e) {
   const int o = 2 * first;
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
@@ -280,8 +281,7 @@ ProfileFit fitProfile(const Line3& axis, const MatX3& points, const MatX3& norma
         const double d = D.dot(Nb), absK = std::abs(kappa);
         alphaT = d < 0 ? (-d * absK) / (1.0 - d * absK) : 0.0;
       }
-      const Eigen::Matrix2d E =
-          options.wd * (alphaT * T * T.transpose() + Nb * Nb.transpose());
+      const Eigen::Matrix2d E = options.wd * (alphaT * T * T.transpose() + Nb * Nb.transpose());
       addBlock(A, rhs, f.first, f.w0, E, E * X);
       if (withNormals && speed > 0) {
         // Eq. 5 with T_k the unit tangent P'/|P'|, linearised at the current curve
@@ -290,8 +290,7 @@ ProfileFit fitProfile(const Line3& axis, const MatX3& points, const MatX3& norma
         const Vec2& N = h.N[k];
         const Vec2 g = (lambda * N.dot(left) / speed) * left;
         const double beta = lambda * T.dot(N);
-        addBlock(A, rhs, f.first, f.w1, options.wn * g * g.transpose(),
-                 (-options.wn * beta) * g);
+        addBlock(A, rhs, f.first, f.w1, options.wn * g * g.transpose(), (-options.wn * beta) * g);
       }
     }
     if (!solve()) break;
@@ -374,7 +373,8 @@ GeneralFitInput makeGeneralFitInput(const TriMesh& mesh, const std::vector<int>&
   in.vertices.resize(nv, 3);
   in.vertexNormals.resize(nv, 3);
   for (int l = 0; l < nv; ++l) {
-    in.vertices.row(l) = toEigen(mesh.point(mesh.vertex_handle(static_cast<unsigned>(ids[l])))).transpose();
+    in.vertices.row(l) =
+        toEigen(mesh.point(mesh.vertex_handle(static_cast<unsigned>(ids[l])))).transpose();
     const double len = vn[l].norm();
     in.vertexNormals.row(l) = (len > 0 ? Vec3(vn[l] / len) : Vec3::Zero()).transpose();
   }

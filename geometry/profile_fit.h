@@ -87,7 +87,7 @@ struct GeneralFitOptions {
 struct GeneralFit {
   AxisFit axis;
   ProfileFit profile;
-  double deltaG = 0.0;      ///< = profile.deltaG
+  double deltaG = 0.0;  ///< = profile.deltaG
   /// u of Section 3.2: largest over smallest fitting error of the three typical axes
   /// (0 when not computed).
   double uniqueness = 0.0;

@@ -35,7 +35,9 @@ std::vector<int> diskBoundaryLoop(const TriMesh& mesh) {
 std::vector<double> boundaryTurns(const TriMesh& mesh, const std::vector<int>& loop) {
   const int n = static_cast<int>(loop.size());
   std::vector<double> turn(n, 0.0);
-  auto P = [&](int i) { return toEigen(mesh.point(mesh.vertex_handle(static_cast<unsigned>(loop[(i + n) % n])))); };
+  auto P = [&](int i) {
+    return toEigen(mesh.point(mesh.vertex_handle(static_cast<unsigned>(loop[(i + n) % n]))));
+  };
   for (int i = 0; i < n; ++i) {
     const Vec3 a = P(i) - P(i - 1), b = P(i + 1) - P(i);
     turn[i] = std::atan2(a.cross(b).norm(), a.dot(b));
@@ -57,9 +59,9 @@ Result<std::array<int, 4>> detectCorners(const TriMesh& mesh, const CornerDetect
     for (int i = 0; i < n; ++i)
       if (!blocked[i] && (best < 0 || turn[i] > turn[best])) best = i;
     if (best < 0 || turn[best] < o.minTurn)
-      return Status::infeasible("the boundary has fewer than 4 corners turning by at least " +
-                                std::to_string(static_cast<int>(std::lround(o.minTurn * 180 / M_PI))) +
-                                " degrees");
+      return Status::infeasible(
+          "the boundary has fewer than 4 corners turning by at least " +
+          std::to_string(static_cast<int>(std::lround(o.minTurn * 180 / M_PI))) + " degrees");
     picked.push_back(best);
     for (int d = -gap; d <= gap; ++d) blocked[((best + d) % n + n) % n] = 1;
   }
@@ -79,10 +81,12 @@ Result<QuadRegion> makeQuadRegion(const TriMesh& mesh, const std::array<int, 4>&
     const int c = corners[k];
     if (c < 0 || c >= static_cast<int>(mesh.n_vertices()))
       return Status::invalidInput("corner " + std::to_string(c) + " is not a vertex");
-    if (pos[c] < 0) return Status::invalidInput("corner " + std::to_string(c) + " is not on the boundary");
+    if (pos[c] < 0)
+      return Status::invalidInput("corner " + std::to_string(c) + " is not on the boundary");
     p[k] = pos[c];
     for (int l = 0; l < k; ++l)
-      if (corners[l] == c) return Status::invalidInput("corner " + std::to_string(c) + " is given twice");
+      if (corners[l] == c)
+        return Status::invalidInput("corner " + std::to_string(c) + " is given twice");
   }
   // Counter-clockwise: each corner follows the previous one along the loop.
   auto ahead = [n](int from, int to) { return ((to - from) % n + n) % n; };

@@ -6,7 +6,6 @@
 #include <CGAL/boost/graph/properties_TriMesh_ArrayKernelT.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <set>
 
@@ -62,7 +61,8 @@ double sampledHausdorff(const TriMesh& a, const TriMesh& b) {
   for (auto v : a.vertices()) probe(toEigen(a.point(v)));
   for (auto e : a.edges()) {
     const auto h = a.halfedge_handle(e, 0);
-    probe(0.5 * (toEigen(a.point(a.from_vertex_handle(h))) + toEigen(a.point(a.to_vertex_handle(h)))));
+    probe(0.5 *
+          (toEigen(a.point(a.from_vertex_handle(h))) + toEigen(a.point(a.to_vertex_handle(h)))));
   }
   for (auto f : a.faces()) {
     Vec3 c = Vec3::Zero();
@@ -82,7 +82,8 @@ Status remesh(TriMesh& mesh, const RemeshOptions& options, RemeshReport* report)
     if (mesh.valence(f) != 3) return Status::invalidInput("remesh: not a triangle mesh");
   double target = options.targetEdgeLength;
   if (target == 0.0) {
-    if (options.targetTriangles < 1) return Status::invalidInput("remesh: targetTriangles must be positive");
+    if (options.targetTriangles < 1)
+      return Status::invalidInput("remesh: targetTriangles must be positive");
     target = std::sqrt(4.0 * surfaceArea(mesh) / (std::sqrt(3.0) * options.targetTriangles));
   }
   if (!(target > 0) || !std::isfinite(target))

@@ -16,9 +16,9 @@ struct RemeshOptions {
   /// ends about 1.2 to 1.35 times denser, so the default lands near 7,000 triangles (the issue
   /// asks for 5,000 to 10,000).
   double targetEdgeLength = 0.0;
-  int targetTriangles = 5500;  ///< used when targetEdgeLength is 0
-  int iterations = 5;          ///< of CGAL's split-collapse-flip-relax cycle
-  int relaxationSteps = 1;     ///< tangential relaxation steps per iteration
+  int targetTriangles = 5500;    ///< used when targetEdgeLength is 0
+  int iterations = 5;            ///< of CGAL's split-collapse-flip-relax cycle
+  int relaxationSteps = 1;       ///< tangential relaxation steps per iteration
   bool measureHausdorff = true;  ///< compute the Hausdorff distances of the report
 };
 
@@ -28,7 +28,7 @@ struct RemeshReport {
   int inputTriangles = 0;
   int outputTriangles = 0;
   int outputVertices = 0;
-  int boundaryVerticesKept = 0;   ///< input boundary vertices still present, unmoved
+  int boundaryVerticesKept = 0;  ///< input boundary vertices still present, unmoved
   /// Sampled one-sided Hausdorff distances (mesh units): the largest distance from the input's
   /// vertices, edge midpoints and face centroids to the output, and the reverse.
   double hausdorffInputToOutput = 0.0;

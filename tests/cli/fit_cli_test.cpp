@@ -34,7 +34,8 @@ ExactPatchFile writeExactPatch(const TempDir& dir) {
   p.axisPoint = e.scale * m.apply(p.axisPoint);
   p.axisDir = m.applyToVector(p.axisDir);
   MatX3 c = p.profile.controlPoints();
-  for (int i = 0; i < c.rows(); ++i) c.row(i) = (e.scale * m.apply(c.row(i).transpose())).transpose();
+  for (int i = 0; i < c.rows(); ++i)
+    c.row(i) = (e.scale * m.apply(c.row(i).transpose())).transpose();
   p.profile = CubicBSpline(c);
   e.patch = p;
   examples::GridOptions g;
@@ -48,7 +49,9 @@ ExactPatchFile writeExactPatch(const TempDir& dir) {
   return e;
 }
 
-Vec3 vec(const nlohmann::json& j) { return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); }
+Vec3 vec(const nlohmann::json& j) {
+  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+}
 
 double angle(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
@@ -82,12 +85,14 @@ TEST(CliFit, ExactPatchInInputUnits) {
   fit.angle0 = j["patch"]["angle0"].get<double>();
   fit.angle1 = j["patch"]["angle1"].get<double>();
   MatX3 ctrl(4, 3);
-  for (int i = 0; i < 4; ++i) ctrl.row(i) = vec(j["patch"]["profile_control_points"][i]).transpose();
+  for (int i = 0; i < 4; ++i)
+    ctrl.row(i) = vec(j["patch"]["profile_control_points"][i]).transpose();
   fit.profile = CubicBSpline(ctrl);
   EXPECT_EQ(j["patch"]["orientation"].get<int>(), 0);
   const double edge = 3.0 * e.scale / e.cols;
   for (double u : {0.0, 0.5, 1.0})
-    for (double v : {0.0, 0.5, 1.0}) EXPECT_LT((fit.point(u, v) - e.patch.point(u, v)).norm(), 0.05 * edge);
+    for (double v : {0.0, 0.5, 1.0})
+      EXPECT_LT((fit.point(u, v) - e.patch.point(u, v)).norm(), 0.05 * edge);
 }
 
 TEST(CliFit, GivenCornersAreInputIndices) {
@@ -106,7 +111,8 @@ TEST(CliFit, GivenCornersAreInputIndices) {
   // Clockwise: the same patch.
   const std::string cw = std::to_string(1) + "," + std::to_string(n * (n - 1) + 1) + "," +
                          std::to_string(n * n) + "," + std::to_string(n);
-  const CommandResult c = testing::runCommand(cli() + " fit patch.obj --json --corners " + cw, dir.path());
+  const CommandResult c =
+      testing::runCommand(cli() + " fit patch.obj --json --corners " + cw, dir.path());
   ASSERT_EQ(c.exitCode, 0) << c.err;
   EXPECT_EQ(nlohmann::json::parse(c.out)["corners"], ja["corners"]);
   // Text output names the metrics.
@@ -120,7 +126,8 @@ TEST(CliFit, BadCornersAreExitCode2WithOneLine) {
   TempDir dir;
   const ExactPatchFile e = writeExactPatch(dir);
   const int n = e.cols;
-  const std::string c1 = std::to_string(n), c2 = std::to_string(n * n), c3 = std::to_string(n * (n - 1) + 1);
+  const std::string c1 = std::to_string(n), c2 = std::to_string(n * n),
+                    c3 = std::to_string(n * (n - 1) + 1);
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"1,2,3", "four comma-separated"},
       {"1,a,3,4", "four comma-separated"},
@@ -159,7 +166,8 @@ TEST(CliFit, BandGivesDeltaGOnly) {
   EXPECT_FALSE(j.contains("delta_b"));
   EXPECT_NE(j["patch_note"].get<std::string>().find("not a disk"), std::string::npos);
   EXPECT_LT(angle(vec(j["axis"]["direction"]), Vec3::UnitZ()), 5e-3);
-  const CommandResult c = testing::runCommand(cli() + " fit band.obj --corners 0,1,2,3", dir.path());
+  const CommandResult c =
+      testing::runCommand(cli() + " fit band.obj --corners 0,1,2,3", dir.path());
   EXPECT_EQ(c.exitCode, 2);
   EXPECT_EQ(testing::lineCount(c.err), 1) << c.err;
 }
@@ -193,8 +201,8 @@ TEST(CliFit, HelpExplainsEveryOption) {
   EXPECT_NE(top.out.find("fit"), std::string::npos);
   const CommandResult h = testing::runCommand(cli() + " fit --help");
   EXPECT_EQ(h.exitCode, 0);
-  for (const char* opt : {"--corners", "--json", "--largest-component", "delta_g", "delta_b",
-                          "normalised"})
+  for (const char* opt :
+       {"--corners", "--json", "--largest-component", "delta_g", "delta_b", "normalised"})
     EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
 }
 

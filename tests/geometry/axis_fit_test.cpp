@@ -37,7 +37,8 @@ AxisError meanAxisError(const std::string& name, const examples::RevolutionSurfa
   AxisError sum;
   const unsigned seeds[] = {1, 2, 3};
   for (unsigned seed : seeds) {
-    const AxisError e = axisError(testing::revolutionCase(name, surface, triangles, motion, 0.0, seed));
+    const AxisError e =
+        axisError(testing::revolutionCase(name, surface, triangles, motion, 0.0, seed));
     sum.angle += e.angle / 3;
     sum.distance += e.distance / 3;
   }
@@ -120,8 +121,8 @@ TEST(AxisFit, FollowsRigidMotions) {
 // The quasi-Newton refinement enforces Eq. 3 and never ends worse than the eigen-solution made
 // valid (its direction with the best moment orthogonal to it).
 TEST(AxisFit, RefinementSatisfiesThePlueckerCondition) {
-  const FitCase c = testing::revolutionCase("spatial", examples::spatialProfileSurface(), 2000, 9,
-                                            2e-3);
+  const FitCase c =
+      testing::revolutionCase("spatial", examples::spatialProfileSurface(), 2000, 9, 2e-3);
   GeneralFitInput in = makeGeneralFitInput(c.mesh);
   const AxisFit fit = fitAxis(in.faceCenters, in.faceNormals);
   ASSERT_TRUE(fit.valid);

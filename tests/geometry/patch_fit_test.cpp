@@ -11,14 +11,15 @@
 namespace rotpatch {
 namespace {
 
-constexpr double kEpsS = 0.0025;        // the paper's segmentation threshold (Section 4)
-constexpr double kExactDeltaB = 1e-7;   // issue 2: exact patches with a 4-point profile
+constexpr double kEpsS = 0.0025;       // the paper's segmentation threshold (Section 4)
+constexpr double kExactDeltaB = 1e-7;  // issue 2: exact patches with a 4-point profile
 
 Normalization normalise(QuadRegion& q) {
   std::vector<Vec3> pts;
   for (int i = 0; i < q.vertices.rows(); ++i) pts.push_back(q.vertices.row(i).transpose());
   const Normalization n = Normalization::fromPoints(pts);
-  for (int i = 0; i < q.vertices.rows(); ++i) q.vertices.row(i) = n.toNormalized(pts[i]).transpose();
+  for (int i = 0; i < q.vertices.rows(); ++i)
+    q.vertices.row(i) = n.toNormalized(pts[i]).transpose();
   return n;
 }
 
@@ -83,10 +84,12 @@ TEST(PatchFit, ExactPatchesAreRecovered) {
           EXPECT_LT((r->patch.point(u, v) - truth).norm(), tol) << u << " " << v;
         }
       const Vec3 axis = m.applyToVector(exact.axisDir);
-      EXPECT_LT(std::atan2(axis.cross(r->patch.axisDir).norm(), std::abs(axis.dot(r->patch.axisDir))),
-                1e-3);
+      EXPECT_LT(
+          std::atan2(axis.cross(r->patch.axisDir).norm(), std::abs(axis.dot(r->patch.axisDir))),
+          1e-3);
       // The sweep to the angle of a tenth of an edge at the profile's middle.
-      const double radius = Line3{r->patch.axisPoint, r->patch.axisDir}.distance(r->patch.profile.eval(0.5));
+      const double radius =
+          Line3{r->patch.axisPoint, r->patch.axisDir}.distance(r->patch.profile.eval(0.5));
       EXPECT_NEAR(std::abs(r->patch.sweep()), std::abs(exact.sweep()), tol / radius);
     }
 }
@@ -106,7 +109,9 @@ TEST(PatchFit, OrientationFollowsTheArcs) {
   for (const auto* fit : {&r0.value(), &r1.value()}) {
     const QuadRegion& q = fit == &r0.value() ? q0 : q1;
     const int o = fit->orientation;
-    auto corner = [&](int k) -> Vec3 { return q.vertices.row(q.sides[(o + k) % 4].front()).transpose(); };
+    auto corner = [&](int k) -> Vec3 {
+      return q.vertices.row(q.sides[(o + k) % 4].front()).transpose();
+    };
     EXPECT_LT((fit->patch.point(0, 0) - corner(0)).norm(), tol);
     EXPECT_LT((fit->patch.point(1, 0) - corner(1)).norm(), tol);
     EXPECT_LT((fit->patch.point(1, 1) - corner(2)).norm(), tol);

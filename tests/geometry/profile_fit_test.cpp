@@ -68,8 +68,8 @@ TEST(ProfileFit, ExactSurfacesOfRevolutionFitClosely) {
 // distance r from the true axis and the angle range is the sampled one.
 TEST(ProfileFit, CylinderProfileHasTheTrueRadiusAndSweep) {
   const double r = 1.0, h = 2.0, sweep = 2.0;
-  const FitCase c = testing::revolutionCase("cylinder", examples::cylinderSurface(r, h, sweep),
-                                            5000, 77);
+  const FitCase c =
+      testing::revolutionCase("cylinder", examples::cylinderSurface(r, h, sweep), 5000, 77);
   const GeneralFit g = fitCase(c);
   const double rn = c.norm.lengthToNormalized(r);
   for (double v = 0.1; v < 0.95; v += 0.1) {
@@ -122,8 +122,7 @@ TEST(ProfileFit, UniquenessIsLargeOnCylindersAndSmallOnSpheresAndPlanes) {
 
 TEST(ProfileFit, FreeFormPiecesAreFarFromRotational) {
   const std::vector<std::pair<std::string, examples::SurfaceFn>> pieces = {
-      {"egg_crate", examples::eggCrate()},
-      {"monkey_saddle", examples::monkeySaddle()}};
+      {"egg_crate", examples::eggCrate()}, {"monkey_saddle", examples::monkeySaddle()}};
   for (const auto& [name, f] : pieces) {
     const double dg = fitCase(freeFormCase(name, f, 3000)).deltaG;
     SCOPED_TRACE(name + ": delta_g " + std::to_string(dg));
@@ -154,8 +153,8 @@ TEST(ProfileFit, NormalTermPreventsFoldOver) {
 
 // A rigid motion of the region changes nothing but the position of the result.
 TEST(ProfileFit, RigidMotionChangesNothing) {
-  const FitCase c = testing::revolutionCase("spatial", examples::spatialProfileSurface(), 3000, 3,
-                                            1e-3);
+  const FitCase c =
+      testing::revolutionCase("spatial", examples::spatialProfileSurface(), 3000, 3, 1e-3);
   const GeneralFitInput in = makeGeneralFitInput(c.mesh);
   const GeneralFit a = fitGeneral(in);
   for (unsigned seed : {1u, 2u}) {
@@ -163,7 +162,8 @@ TEST(ProfileFit, RigidMotionChangesNothing) {
     const auto m = examples::randomRigidMotion(seed, 1.0);
     GeneralFitInput moved = in;
     for (MatX3* pts : {&moved.faceCenters, &moved.vertices})
-      for (int i = 0; i < pts->rows(); ++i) pts->row(i) = m.apply(pts->row(i).transpose()).transpose();
+      for (int i = 0; i < pts->rows(); ++i)
+        pts->row(i) = m.apply(pts->row(i).transpose()).transpose();
     for (MatX3* nrm : {&moved.faceNormals, &moved.vertexNormals})
       for (int i = 0; i < nrm->rows(); ++i)
         nrm->row(i) = m.applyToVector(nrm->row(i).transpose()).transpose();

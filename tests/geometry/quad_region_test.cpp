@@ -78,7 +78,8 @@ TEST(QuadRegion, RejectsBadCorners) {
   PolygonSoup disk;
   const int n = 40;
   disk.points.push_back(Vec3::Zero());
-  for (int i = 0; i < n; ++i) disk.points.push_back(Vec3(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0));
+  for (int i = 0; i < n; ++i)
+    disk.points.push_back(Vec3(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0));
   for (int i = 0; i < n; ++i) disk.faces.push_back({0, 1 + i, 1 + (i + 1) % n});
   const auto none = detectCorners(toTriMesh(disk));
   ASSERT_FALSE(none.isOk());
@@ -88,7 +89,8 @@ TEST(QuadRegion, RejectsBadCorners) {
   g.nu = 12;
   g.nv = 4;
   g.periodicU = true;
-  const TriMesh band = toTriMesh(examples::sampleSurface(examples::cylinderSurface(1, 1, 2 * M_PI).fn(), g));
+  const TriMesh band =
+      toTriMesh(examples::sampleSurface(examples::cylinderSurface(1, 1, 2 * M_PI).fn(), g));
   EXPECT_TRUE(diskBoundaryLoop(band).empty());
   EXPECT_EQ(detectCorners(band).status().code(), ErrorCode::kInvalidInput);
 }

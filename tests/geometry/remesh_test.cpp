@@ -110,7 +110,8 @@ TEST(Remesh, KeepsTheBoundaryExactly) {
     ASSERT_TRUE(remesh(m, {}, &rep).isOk());
     EXPECT_EQ(rep.boundaryVerticesKept, static_cast<int>(boundaryPoints(c.mesh).size()));
     const Polyline loop = boundaryLoop(c.mesh);
-    for (const Vec3& p : boundaryPoints(m)) EXPECT_LT(std::sqrt(loop.nearest(p).squaredDistance), 1e-9);
+    for (const Vec3& p : boundaryPoints(m))
+      EXPECT_LT(std::sqrt(loop.nearest(p).squaredDistance), 1e-9);
     expectDisk(m);
   }
 }

@@ -19,8 +19,8 @@ struct FitCase {
   std::string name;
   TriMesh mesh;
   Normalization norm;
-  Line3 axis;          ///< true axis, normalised units
-  double edge = 0.0;   ///< mean edge length, normalised units
+  Line3 axis;         ///< true axis, normalised units
+  double edge = 0.0;  ///< mean edge length, normalised units
 };
 
 inline double meanEdgeLength(const TriMesh& m) {
