@@ -23,7 +23,9 @@ add_library(rotpatch_geometry
   path_tracer.cpp
   polygon_soup.cpp
   profile_fit.cpp
+  quad_region.cpp
   quad_subdivision.cpp
+  remesh.cpp
   rotational_patch.cpp
   segmentation.cpp
 )
