@@ -28,6 +28,7 @@ add_library(rotpatch_geometry
   polygon_soup.cpp
   post_process.cpp
   profile_fit.cpp
+  quad_region.cpp
   quad_subdivision.cpp
   remesh.cpp
   rotational_patch.cpp

@@ -28,6 +28,7 @@ add_executable(geometry_tests
   geometry/pipeline_test.cpp
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
+  geometry/quad_region_test.cpp
   geometry/quad_subdivision_test.cpp
   geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
@@ -41,6 +42,7 @@ rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
   cli/run_test.cpp
 )
