@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "examples/generators/c1_sweep.h"
+#include "examples/generators/grid_layout.h"
 #include "examples/generators/surfaces.h"
 #include "geometry/input_surface.h"
 #include "geometry/pipeline.h"
@@ -113,6 +114,45 @@ int main(int argc, char** argv) {
     std::printf("%-34s %6zu %4d %6d %5d %5d %6.3f %9.2e %9.2e %7.2f %8.2f  %s\n", in.name.c_str(),
                 in.surface->mesh.n_faces(), last.np, last.nf, last.kf, last.nt, last.r,
                 last.rmsDeviation, last.maxDeviation, last.maxKinkDeg, median(total), stages.c_str());
+    std::fflush(stdout);
+  }
+  // The same stages after the segmentation, from a layout built by construction (3 x 2 patches
+  // on grid lines, each replaced by its delta_b fit): what the optimisation, tessellation and
+  // post-processing reach when the layout is a good one.
+  std::printf("\nbench_run: from a 3 x 2 grid layout (no segmentation), default options, median of %d runs\n", runs);
+  std::printf("%-34s %6s %4s %6s %5s %5s %6s %9s %9s %7s %8s\n", "input", "tris", "n_p", "n_f", "k_f", "n_t",
+              "r", "rms/diag", "max/diag", "kink", "t (s)");
+  const std::vector<std::pair<std::string, examples::SurfaceFn>> freeForms = {
+      {"roof (grid layout)", examples::waveRoof()},
+      {"dome (grid layout)", examples::skewedDome()},
+      {"saddle (grid layout)", examples::saddle()}};
+  for (const auto& [name, f] : freeForms) {
+    if (!only.empty() && name.find(only) == std::string::npos) continue;
+    examples::GridLayoutSpec spec;
+    spec.nu = 72;
+    spec.nv = 54;
+    spec.uSplits = {24, 48};
+    spec.vSplits = {27};
+    auto c = examples::makeGridLayoutCase(f, spec);
+    if (!c) {
+      std::printf("%-34s failed: %s\n", name.c_str(), c.status().message().c_str());
+      continue;
+    }
+    std::vector<double> total;
+    RunStatistics last;
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto res = runFromLayout(c->input, c->layout, PipelineOptions{});
+      total.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (!res) {
+        std::printf("%-34s failed: %s\n", name.c_str(), res.status().message().c_str());
+        break;
+      }
+      last = res->stats;
+    }
+    std::printf("%-34s %6zu %4d %6d %5d %5d %6.3f %9.2e %9.2e %7.2f %8.2f\n", name.c_str(),
+                c->input.mesh.n_faces(), last.np, last.nf, last.kf, last.nt, last.r, last.rmsDeviation,
+                last.maxDeviation, last.maxKinkDeg, median(total));
     std::fflush(stdout);
   }
   return 0;

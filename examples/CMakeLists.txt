@@ -3,6 +3,7 @@
 add_library(rotpatch_examples
   generators/c1_assembly.cpp
   generators/c1_sweep.cpp
+  generators/grid_layout.cpp
   generators/quad_region.cpp
   generators/sampling.cpp
   generators/surfaces.cpp

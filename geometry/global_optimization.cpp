@@ -138,6 +138,25 @@ struct CloseCost {
   }
 };
 
+// Fold prevention: sqrt(w) (1 - N . N*), N the unit patch normal at the sample.
+template <int M>
+struct FoldCost {
+  Sample s;
+  PatchRef ref;
+  Plane plane;
+  Vec3 targetNormal;
+  double sqrtW = 1.0;
+  template <class T>
+  bool operator()(const T* c, const T* a, const T* sw, const T* ctrl, T* r) const {
+    T x[3], du[3], dv[3], n[3];
+    patchFrame(c, a, sw, ctrl, s, ref.mirrored, plane, x, du, dv);
+    cross3(du, dv, n);
+    normalize3(n);
+    r[0] = sqrtW * (T(1) - (n[0] * targetNormal[0] + n[1] * targetNormal[1] + n[2] * targetNormal[2]));
+    return true;
+  }
+};
+
 // Profile smoothness w_s F_s (Eq. 6): sqrt(w) L^T ctrl per coordinate, S = L L^T.
 template <int M>
 struct SmoothCost {
@@ -256,6 +275,7 @@ struct PatchSampleTarget {
   Vec3 target;
   double weight;
   Mat3 projector;
+  Vec3 normal = Vec3::Zero();  // of the target surface there (zero if unknown)
 };
 
 bool onBoundary(const PatchAssembly& as, int p, int side, double t) {
@@ -354,6 +374,13 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
           if (d.norm() > 1e-12 && n.norm() > 0 && d.normalized().cross(n).norm() > 1e-6)
             n = d.normalized();
           if (n.norm() > 0) st.projector = n * n.transpose();
+          if (faceNormal.norm() > 0) st.normal = faceNormal.normalized();
+        }
+        if (st.normal.isZero() && !ts.regions[p].empty()) {
+          const SurfaceHit hit = ts.regions[p].closest(x);
+          const Mat3 C = ts.regions[p].corners(hit.face);
+          const Vec3 fn = (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
+          if (fn.norm() > 0) st.normal = fn.normalized();
         }
         if (boundary && !unitWeights) st.weight = o.boundaryWeight;
         out[p].push_back(st);
@@ -511,6 +538,19 @@ struct Builder {
               nullptr, V.c[q].data(), V.a[q].data(), &V.sweep[q], V.ctrl[q].data());
         }
       }
+      if (!eval && o.wf > 0)
+        for (const PatchSampleTarget& st : targets[p]) {
+          if (st.normal.isZero()) continue;
+          FoldCost<M> fc;
+          fc.s = Sample::at(M, st.u, st.v);
+          fc.ref = refOf(p);
+          fc.plane = plane;
+          fc.targetNormal = st.normal;
+          fc.sqrtW = std::sqrt(o.wf);
+          problem->AddResidualBlock(
+              new ceres::AutoDiffCostFunction<FoldCost<M>, 1, 3, 3, 1, 3 * M>(new FoldCost<M>(fc)),
+              nullptr, V.c[q].data(), V.a[q].data(), &V.sweep[q], V.ctrl[q].data());
+        }
       SmoothCost<M> sm;
       sm.Lt = Lt;
       sm.sqrtW = eval ? std::sqrt(o.ws) : std::sqrt(o.wc * o.ws);
@@ -666,7 +706,7 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
   if (o.nu < 1 || o.nv < 1 || o.ns < 1 || o.outerIterations < 0 || o.maxSolverIterations < 1 ||
       !(o.outerTolerance >= 0))
     return Status::invalidInput("global optimisation: sample counts and iterations must be positive");
-  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.boundaryWeight})
+  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.boundaryWeight})
     if (!(w >= 0) || !std::isfinite(w))
       return Status::invalidInput("global optimisation: weights must be finite and non-negative");
   if (as.symmetry.enabled && (static_cast<int>(as.symmetry.mirrorOf.size()) != as.numPatches() ||

@@ -34,6 +34,12 @@ struct GlobalOptimizationOptions {
   /// Factor on the closeness weight of samples on the surface's boundary (Section 4.1,
   /// boundary preservation); 1 means no preference.
   double boundaryWeight = 1.0;
+  /// Fold prevention (an addition to the paper, in the spirit of the normal term of Eq. 5):
+  /// sqrt(wf) (1 - N . N*) at every closeness sample, N the patch normal and N* the normal of
+  /// the target face. It is negligible where the patch follows the surface (a 5-degree tilt
+  /// costs 1e-5 of a squared distance of 1e-2) and large where a profile folds over and the
+  /// patch turns its back to the surface.
+  double wf = 0.1;
   /// Closest-point updates, each followed by one solve, at most; the loop stops earlier when no
   /// sample moved by more than `outerTolerance` (relative to the target's bounding-box
   /// diagonal) in the last solve.

@@ -171,6 +171,40 @@ double closestSideParameter(const RotationalPatch& patch, int side, const Vec3& 
 
 }  // namespace
 
+QuadRegion quadRegionOf(const PatchLayout& layout, int patch) {
+  const LayoutPatch& lp = layout.patches[patch];
+  const TriMesh& mesh = layout.mesh;
+  std::map<int, int> local;
+  QuadRegion region;
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  for (int f : lp.faces) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(TriMesh::FaceHandle(f))) {
+      auto it = local.find(v.idx());
+      if (it == local.end()) {
+        it = local.emplace(v.idx(), static_cast<int>(pts.size())).first;
+        pts.push_back(toEigen(mesh.point(v)));
+      }
+      t[k++] = it->second;
+    }
+    tris.push_back(t);
+  }
+  region.vertices.resize(static_cast<Eigen::Index>(pts.size()), 3);
+  for (size_t i = 0; i < pts.size(); ++i) region.vertices.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
+  region.faces.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t i = 0; i < tris.size(); ++i)
+    for (int k = 0; k < 3; ++k) region.faces(static_cast<Eigen::Index>(i), k) = tris[i][k];
+  for (int k = 0; k < 4; ++k)
+    for (int v : lp.sides[k]) {
+      auto it = local.find(v);
+      ROTPATCH_ASSERT(it != local.end(), "a patch side uses a vertex of none of its faces");
+      region.sides[k].push_back(it->second);
+    }
+  return region;
+}
+
 Result<PatchAssembly> assemblyFromLayout(const PatchLayout& layout) {
   const int np = static_cast<int>(layout.patches.size());
   if (np == 0) return Status::invalidInput("patch layout: no patches");

@@ -126,6 +126,10 @@ RotationalPatch transformedPatch(const RotationalPatch& patch, double scale, con
 /// Same patch, rewritten with angle0 = 0 (the profile rotated to the start of the arc).
 RotationalPatch withZeroStartAngle(const RotationalPatch& patch);
 
+/// The quad region (vertices, faces and sides in the layout's corner order) of a layout patch,
+/// for fitPatch. Asserts that the patch's sides use only vertices of its faces.
+QuadRegion quadRegionOf(const PatchLayout& layout, int patch);
+
 /// Builds the assembly of a segmentation: each patch's best-fit patch (LayoutPatch::fit, Section
 /// 3.4 "patch replacement"), its sides mapped through the fit's orientation, the contacts from
 /// the shared vertex chains (T-junctions give a contact per shared run), the targets from the

@@ -9,6 +9,7 @@
 #include <queue>
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "geometry/closest_point.h"
 
@@ -172,12 +173,37 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   return res;
 }
 
+Status refitLayout(PatchLayout& layout, const PatchFitOptions& options) {
+  const int np = static_cast<int>(layout.patches.size());
+  std::vector<Status> failures(np);
+  std::vector<PatchFit> fits(np);
+  tbb::parallel_for(0, np, [&](int p) {
+    auto fit = fitPatch(quadRegionOf(layout, p), options);
+    if (fit) fits[p] = fit.value();
+    else failures[p] = fit.status();
+  });
+  for (const Status& st : failures)
+    if (!st) return st;
+  for (int p = 0; p < np; ++p) {
+    layout.patches[p].fit = fits[p];
+    layout.patches[p].deltaB = fits[p].deltaB;
+  }
+  return Status::ok();
+}
+
 Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayout& layout,
                                      const PipelineOptions& options,
                                      std::vector<std::pair<std::string, double>> stages,
                                      const AssemblySymmetry& symmetry) {
   Stopwatch sw;
-  auto as = assemblyFromLayout(layout);
+  PatchLayout refitted;
+  const PatchLayout* source = &layout;
+  if (options.refit && !symmetry.enabled) {
+    refitted = layout;
+    ROTPATCH_RETURN_IF_ERROR(refitLayout(refitted, options.replacement));
+    source = &refitted;
+  }
+  auto as = assemblyFromLayout(*source);
   if (!as) return as.status();
   if (symmetry.enabled) {
     if (static_cast<int>(symmetry.mirrorOf.size()) != as->numPatches())
@@ -210,17 +236,27 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
   so.threads = options.threads;
   auto layout = segment(surface, so);
   if (!layout) return layout.status();
+  addStage(stages, "segmentation", sw.lap());
+  PatchLayout forRun = layout.value();
+  if (options.refit) ROTPATCH_RETURN_IF_ERROR(refitLayout(forRun, options.replacement));
+  addStage(stages, "replacement", sw.lap());
   AssemblySymmetry assemblySymmetry;
-  PatchLayout whole;
+  PatchLayout whole, wholeRun;
   if (sym.found) {
     auto mirrored = mirrorLayout(layout.value(), sym.plane, assemblySymmetry);
     if (!mirrored) return mirrored.status();
     whole = std::move(mirrored.value());
+    auto mirroredRun = mirrorLayout(forRun, sym.plane, assemblySymmetry);
+    if (!mirroredRun) return mirroredRun.status();
+    wholeRun = std::move(mirroredRun.value());
   } else {
     whole = std::move(layout.value());
+    wholeRun = std::move(forRun);
   }
-  addStage(stages, "segmentation", sw.lap());
-  auto res = runFromLayout(input, whole, options, std::move(stages), assemblySymmetry);
+  addStage(stages, "symmetry", sw.lap());
+  PipelineOptions rest = options;
+  rest.refit = false;  // done above, before mirroring
+  auto res = runFromLayout(input, wholeRun, rest, std::move(stages), assemblySymmetry);
   if (!res) return res.status();
   res->layout = std::move(whole);
   res->symmetry = sym;

@@ -32,6 +32,17 @@ struct PipelineOptions {
   /// has about `targetFaces` faces (sqrt(area / targetFaces)).
   double edgeLength = 0.0;
   int targetFaces = 3500;
+  /// Patch replacement (Section 3.4): each patch refitted by the delta_b fit (fitPatch) with
+  /// these options before the optimisation; the default keeps the paper's constant smoothness
+  /// weight w_s = 0.01 (smoothnessDecay 1), which keeps profiles from folding over (with a
+  /// decaying weight, measured on grid layouts of the free-form generators, about one fit in
+  /// three folded). `refit` false takes the segmentation's fits as they are.
+  PatchFitOptions replacement = [] {
+    PatchFitOptions o;
+    o.smoothnessDecay = 1.0;
+    return o;
+  }();
+  bool refit = true;
   GlobalOptimizationOptions optimization;  ///< weights {10, 1, 0.1, 0.01}, n_u = n_v = n_s = 5
   PostProcessOptions post;                 ///< delta_s = 0.05
   /// Boundary preservation (Section 4.1): closeness weight factor on boundary samples, and the
@@ -78,13 +89,19 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
                                        const PipelineOptions& options,
                                        std::vector<std::pair<std::string, double>> stages = {});
 
-/// The same from a segmentation: patch replacement by the layout's best-fit patches
-/// (assemblyFromLayout), then runFromAssembly. `symmetry`, if enabled, says which patches are
-/// mirror images (see symmetry.h).
+/// The same from a segmentation: patch replacement (the patches refitted with
+/// options.replacement unless options.refit is false or `symmetry` is enabled, then the
+/// assembly of the layout's best-fit patches, assemblyFromLayout), then runFromAssembly.
+/// `symmetry`, if enabled, says which patches are mirror images (see symmetry.h); the layout's
+/// fits must then already be final (mirrorLayout mirrors them).
 Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayout& layout,
                                      const PipelineOptions& options,
                                      std::vector<std::pair<std::string, double>> stages = {},
                                      const AssemblySymmetry& symmetry = {});
+
+/// Refits every patch of a layout by the delta_b fit (Section 3.4, patch replacement), in
+/// parallel; the first failure is returned.
+Status refitLayout(PatchLayout& layout, const PatchFitOptions& options);
 
 /// The whole method from a loaded surface (`rotpatch run`): remeshing, segmentation (with
 /// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout. The

@@ -174,6 +174,30 @@ TEST(RunCommand, PlanarGivesPlanarFixedFaces) {
   EXPECT_LT(testing::maxRelativeNonPlanarity(q, "row_"), 1e-9);
 }
 
+TEST(RunCommand, SymmetryGivesAMirrorSymmetricMesh) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "saddle", 4000);  // symmetric about x = 0.5 * size
+  CommandResult r = run(mesh, dir.file("out"), "--symmetry x");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  PolygonSoup in = readObjIndependently(mesh);
+  Eigen::AlignedBox3d box;
+  for (const auto& p : in.points) box.extend(p);
+  const double cx = box.center().x();
+  PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));
+  const double diag = diagonal(q);
+  int unmatched = 0;
+  for (const Vec3& x : q.points) {
+    Vec3 y(2 * cx - x.x(), x.y(), x.z());
+    double best = 1e300;
+    for (const Vec3& z : q.points) best = std::min(best, (z - y).norm());
+    if (best > 1e-9 * diag) ++unmatched;
+  }
+  EXPECT_EQ(unmatched, 0);
+  nlohmann::json rep = readJson(dir.file("out/report.json"));
+  EXPECT_EQ(rep["n_p"].get<int>() % 2, 0);
+  EXPECT_EQ(testing::expectSeamless(q, 1e-6 * diag), 1);
+}
+
 TEST(RunCommand, BadInputWritesNothing) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);

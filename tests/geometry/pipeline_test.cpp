@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include "examples/generators/c1_sweep.h"
+#include "examples/generators/surfaces.h"
 #include "geometry/run_output.h"
 #include "tests/support/c1_case.h"
 #include "tests/support/c1_layout_case.h"
+#include "tests/support/grid_layout_case.h"
 #include "tests/support/quad_checks.h"
 
 namespace rotpatch {
@@ -87,6 +89,121 @@ TEST(Pipeline, RejectsImpossibleOptions) {
   r = runFromLayout(c.input, c.layout, o);
   ASSERT_FALSE(r.isOk());
   EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace rotpatch
+
+namespace rotpatch {
+namespace {
+
+// The largest distance of the mesh's boundary vertices from the input's boundary edges,
+// relative to the diagonal.
+double boundaryDeviation(const QuadMesh& m, const TriMesh& input, double diag) {
+  std::vector<std::pair<Vec3, Vec3>> edges;
+  for (auto h : input.halfedges())
+    if (input.is_boundary(h))
+      edges.emplace_back(toEigen(input.point(input.from_vertex_handle(h))), toEigen(input.point(input.to_vertex_handle(h))));
+  double worst = 0.0;
+  for (int v = 0; v < m.vertices.rows(); ++v) {
+    if (!m.vertexBoundary[v]) continue;
+    const Vec3 x = m.vertices.row(v).transpose();
+    double best = 1e300;
+    for (const auto& [a, b] : edges) {
+      const Vec3 ab = b - a;
+      double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (a + t * ab - x).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  return worst / diag;
+}
+
+struct FreeForm {
+  std::string name;
+  examples::SurfaceFn f;
+};
+
+std::vector<FreeForm> freeForms() {
+  return {{"roof", examples::waveRoof()}, {"dome", examples::skewedDome()}, {"saddle", examples::saddle()}};
+}
+
+// Free-form surfaces with a 4 x 3 grid layout (the segmentation aside; a grid is not aligned
+// with the surfaces' rotational directions, so the patches conflict and need transitions): one
+// seamless mesh of congruent rows, close to the input; on the saddle, item 9's targets (r >= 0.5,
+// largest deviation under 1% of the diagonal).
+TEST(Pipeline, FreeFormGridLayoutsGiveSeamlessMeshesOfCongruentRows) {
+  for (const auto& ff : freeForms()) {
+    SCOPED_TRACE(ff.name);
+    auto c = testing::makeGridLayoutCase(ff.f, 48, 36, {12, 24, 36}, {12, 24});
+    auto r = runFromLayout(c.input, c.layout, PipelineOptions{});
+    ASSERT_TRUE(r.isOk()) << r.status().message();
+    const RunStatistics& s = r->stats;
+    EXPECT_EQ(s.np, 12);
+    EXPECT_LT(s.rmsDeviation, 0.01);
+    EXPECT_LT(s.maxDeviation, 0.05);
+    EXPECT_LT(s.maxKinkDeg, 5.0);
+    EXPECT_GT(s.r, 0.3);
+    if (ff.name == "saddle") {
+      EXPECT_GE(s.r, 0.5);
+      EXPECT_LT(s.maxDeviation, 0.01);
+    }
+    PolygonSoup soup = quadMeshSoup(r->mesh, c.input.transform);
+    const double diag = c.diagonal / c.input.transform.scale;
+    EXPECT_EQ(testing::expectSeamless(soup, 1e-6 * diag), 1);
+    EXPECT_EQ(testing::expectRowsCongruent(soup, "row_", 1e-9), s.kf);
+  }
+}
+
+TEST(Pipeline, TJunctionLayoutGivesOneSeamlessMesh) {
+  auto c = testing::makeGridLayoutCase(examples::waveRoof(), 48, 32, {24}, {16}, {12, 36});
+  ASSERT_EQ(c.layout.patches.size(), 5u);
+  auto r = runFromLayout(c.input, c.layout, PipelineOptions{});
+  ASSERT_TRUE(r.isOk()) << r.status().message();
+  // The long lower sides are the sums of the upper short ones.
+  int splitSides = 0;
+  for (int p = 0; p < r->assembly.numPatches(); ++p)
+    for (int k = 0; k < 4; ++k)
+      if (r->counts.count[p][k].size() > 1) {
+        ++splitSides;
+        int sum = 0;
+        for (int n : r->counts.count[p][k]) sum += n;
+        EXPECT_EQ(sum, isArcSide(k) ? r->counts.nu[p] : r->counts.nv[p]);
+      }
+  EXPECT_GE(splitSides, 2);
+  PolygonSoup soup = quadMeshSoup(r->mesh, c.input.transform);
+  EXPECT_EQ(testing::expectSeamless(soup, 1e-6 * c.diagonal / c.input.transform.scale), 1);
+  EXPECT_EQ(testing::expectRowsCongruent(soup, "row_", 1e-9), r->stats.kf);
+  EXPECT_LT(r->stats.maxDeviation, 0.05);
+}
+
+TEST(Pipeline, PreserveBoundaryKeepsTheBoundary) {
+  auto c = testing::makeGridLayoutCase(examples::skewedDome(), 40, 40, {20}, {20});
+  auto plain = runFromLayout(c.input, c.layout, PipelineOptions{});
+  PipelineOptions o;
+  o.preserveBoundary = true;
+  auto kept = runFromLayout(c.input, c.layout, o);
+  ASSERT_TRUE(plain.isOk() && kept.isOk());
+  const double dPlain = boundaryDeviation(plain->mesh, c.input.mesh, c.diagonal);
+  const double dKept = boundaryDeviation(kept->mesh, c.input.mesh, c.diagonal);
+  EXPECT_LT(dKept, 0.5 * dPlain);
+  for (int v = 0; v < kept->mesh.vertices.rows(); ++v)
+    if (kept->mesh.vertexBoundary[v]) EXPECT_FALSE(kept->mesh.vertexFree[v]);
+  // The boundary loop is kept: a disk.
+  PolygonSoup soup = quadMeshSoup(kept->mesh, c.input.transform);
+  EXPECT_EQ(testing::expectSeamless(soup, 1e-6 * c.diagonal / c.input.transform.scale), 1);
+}
+
+TEST(Pipeline, PlanarOptionGivesPlanarFixedFacesOnAFreeFormSurface) {
+  auto c = testing::makeGridLayoutCase(examples::waveRoof(), 36, 24, {12, 24}, {12});
+  PipelineOptions o;
+  o.optimization.planar = true;
+  auto r = runFromLayout(c.input, c.layout, o);
+  ASSERT_TRUE(r.isOk()) << r.status().message();
+  PolygonSoup soup = quadMeshSoup(r->mesh, c.input.transform);
+  EXPECT_GT(r->stats.kf, 0);
+  EXPECT_LT(testing::maxRelativeNonPlanarity(soup, "row_"), 1e-9);
+  EXPECT_LT(r->stats.rmsDeviation, 0.02);
 }
 
 }  // namespace
