@@ -376,7 +376,7 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
           if (n.norm() > 0) st.projector = n * n.transpose();
           if (faceNormal.norm() > 0) st.normal = faceNormal.normalized();
         }
-        if (st.normal.isZero() && !ts.regions[p].empty()) {
+        if (o.wf > 0 && st.normal.isZero() && !ts.regions[p].empty()) {
           const SurfaceHit hit = ts.regions[p].closest(x);
           const Mat3 C = ts.regions[p].corners(hit.face);
           const Vec3 fn = (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());

@@ -87,8 +87,6 @@ Result<GridLayoutCase> makeGridLayoutCase(const SurfaceFn& f, const GridLayoutSp
     for (int s = 0; s < 4; ++s)
       for (int v : lp.sides[s]) region.sides[s].push_back(localOf[v]);
     PatchFitOptions fo;
-    if (getenv("FITDECAY")) fo.smoothnessDecay = atof(getenv("FITDECAY"));
-    if (getenv("FITNS")) { fo.nu = fo.nv = atoi(getenv("FITNS")); }
     auto fit = fitPatch(region, fo);
     if (!fit) return fit.status();
     lp.fit = fit.value();
