@@ -5,6 +5,7 @@ add_executable(rotpatch
   cmd_example.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  cmd_segment.cpp
 )
 target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)

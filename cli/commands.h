@@ -11,5 +11,6 @@ int& exitCode();
 void registerExample(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerInfo(CLI::App& app);
+void registerSegment(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   registerExample(app);
   registerFit(app);
   registerInfo(app);
+  registerSegment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -14,7 +14,7 @@ struct CandidateOptions {
   int borderStride = 1;  ///< every k-th border source node starts a border-to-border path
   /// Interior sources are vertices at least this far apart (normalised units); each traces a
   /// path through it along both of its field lines, and a loop along each.
-  double interiorSpacing = 0.06;
+  double interiorSpacing = 0.08;
   int minEdges = 3;      ///< shorter paths are dropped
 };
 

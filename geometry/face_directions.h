@@ -25,10 +25,10 @@ struct FaceDirectionOptions {
   int maxRings = 16;     ///< N is searched in 1..maxRings (from the top: halving, then bisection)
   /// Faces of a region beyond this many are thinned evenly (every k-th in ring order) for the
   /// fit, to bound its cost; delta_g is then that of the sample.
-  int maxFitFaces = 300;
+  int maxFitFaces = 200;
   /// 0: every face; otherwise about this many faces spread evenly over the surface (the
   /// paper's "subset of sampled faces for efficiency").
-  int sampleFaces = 600;
+  int sampleFaces = 400;
   unsigned seed = 1;     ///< of the face sample
   int threads = 0;       ///< TBB threads (0: TBB's default); results do not depend on it
   GeneralFitOptions fit; ///< uniqueness is always computed at N_max

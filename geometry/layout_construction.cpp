@@ -127,6 +127,20 @@ InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPa
       for (int p : state.patchesAlong(state.pathEdges(id))) {
         const PatchTopology& pt = state.topology().patches[p];
         if (static_cast<int>(pt.faces.size()) < options.minPatchFaces || pt.numInteriorVertices < 1) ok = false;
+        const int L = static_cast<int>(pt.loop.size()), n = static_cast<int>(pt.nodes.size());
+        for (int k = 0; k < n && ok && n > 1; ++k) {
+          const int gap = (pt.nodes[(k + 1) % n].loopIndex - pt.nodes[k].loopIndex + L) % L;
+          if (gap < options.minSideEdges) ok = false;
+        }
+      }
+      if (ok) {
+        // Nor a patch too small or thin to be fitted or split into quads: no later path would be
+        // allowed to cut it.
+        const std::vector<int> along = state.patchesAlong(state.pathEdges(id));
+        auto as = assessor.assess(state.edgeCut(), state.topology(), along);
+        for (size_t a = 0; a < along.size() && ok; ++a) {
+          if (as[a].tooSmall) ok = false;
+        }
       }
       if (!ok) {
         state.removePath(id);

@@ -23,6 +23,10 @@ struct InsertionOptions {
   /// A candidate may not create a patch with fewer faces or with no interior vertex (a strip
   /// one edge wide along an existing path).
   int minPatchFaces = 12;
+  /// Nor a patch side (between consecutive layout nodes on a patch's boundary) of fewer edges:
+  /// such sides cannot receive a split point of the quad subdivision.
+  int minSideEdges = 2;
+  // Nor a patch that is too small or thin to be fitted or split into quads (always checked).
   /// Distance given to graph nodes that no inserted path reaches (other layers without a
   /// singularity to pass through): farther than anything reachable (normalised units).
   double unreachableDistance = 4.0;

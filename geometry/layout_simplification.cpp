@@ -19,7 +19,20 @@ SubdivisionReport subdivideNonQuadPatches(LayoutState& state, const std::vector<
   for (int p = 0; p < static_cast<int>(topo.patches.size()); ++p)
     if (!topo.patches[p].isQuad) ids.push_back(p);
   if (ids.empty()) return report;
-  auto plans = planQuadSubdivision(state.mesh(), state.edgeCut(), topo, ids, singular, options, &report.failures);
+  std::vector<std::string> jointFailures;
+  auto plans = planQuadSubdivision(state.mesh(), state.edgeCut(), topo, ids, singular, options, &jointFailures);
+  // A patch the joint plan could not split (its refined centre or split points leave no disjoint
+  // spokes) is planned alone, as the virtual subdivision of its assessment did.
+  std::vector<char> planned(topo.patches.size(), 0);
+  for (const auto& p : plans) planned[p.patch] = 1;
+  QuadSubdivisionOptions alone = options;
+  alone.rounds = 1;
+  alone.averageSharedSides = false;
+  for (int id : ids) {
+    if (planned[id]) continue;
+    auto single = planQuadSubdivision(state.mesh(), state.edgeCut(), topo, {id}, singular, alone, &report.failures);
+    plans.insert(plans.end(), single.begin(), single.end());
+  }
   for (const PatchSplitPlan& plan : plans) {
     for (const auto& spoke : plan.spokes) {
       LayoutPath p;
@@ -112,7 +125,8 @@ void removeChain(LayoutState& state, const std::vector<int>& chain) {
     runs.front().second += n;
     runs.pop_back();
   }
-  for (auto [a, b] : runs) state.addPath(piece(a, b));
+  const int line = state.lineOf()[owner];
+  for (auto [a, b] : runs) state.addPath(piece(a, b), line);
 }
 
 int removePatchSides(PatchAssessor& assessor, LayoutState& state) {

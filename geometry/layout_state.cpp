@@ -56,12 +56,13 @@ void LayoutState::mark(int id, bool on) {
   }
 }
 
-int LayoutState::addPath(LayoutPath path) {
+int LayoutState::addPath(LayoutPath path, int line) {
   ROTPATCH_ASSERT(path.directions.empty() || path.directions.size() == path.vertices.size(),
                   "one direction per path vertex");
   paths_.push_back(std::move(path));
   active_.push_back(1);
   const int id = static_cast<int>(paths_.size()) - 1;
+  lineOf_.push_back(line >= 0 ? line : id);
   mark(id, true);
   return id;
 }
@@ -78,7 +79,7 @@ void LayoutState::restorePath(int id) {
   mark(id, true);
 }
 
-void LayoutState::update() { topo_ = extractPatches(mesh_, edgeCut_, surfaceCorners_, topology_); }
+void LayoutState::update() { topo_ = extractPatches(mesh_, edgeCut_, surfaceCorners_, topology_, lineOf_); }
 
 std::vector<int> LayoutState::patchesAlong(const std::vector<int>& edges) const {
   std::vector<int> out;

@@ -34,7 +34,11 @@ class LayoutState {
   const LayoutTopology& topology() const { return topo_; }
 
   /// Adds a path (active) and cuts its edges; returns its id. Its edges must not be cut yet.
-  int addPath(LayoutPath path);
+  /// `line`: the line it belongs to (a piece of a path that was cut up keeps that path's line;
+  /// -1: a new line, its own id).
+  int addPath(LayoutPath path, int line = -1);
+  /// Per path id its line.
+  const std::vector<int>& lineOf() const { return lineOf_; }
   /// Removes (deactivates) a path: its edges are no longer cut.
   void removePath(int id);
   /// Re-activates a removed path.
@@ -60,6 +64,7 @@ class LayoutState {
   std::vector<int> edgeCut_;
   std::vector<LayoutPath> paths_;
   std::vector<char> active_;
+  std::vector<int> lineOf_;
   std::vector<std::vector<std::pair<int, int>>> vertexDirs_;
   LayoutTopology topo_;
 };

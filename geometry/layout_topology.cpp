@@ -90,7 +90,8 @@ std::vector<char> boundaryCorners(const TriMesh& mesh, double angle) {
 }
 
 LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeCut,
-                              const std::vector<char>& surfaceCorners, const LayoutTopologyOptions& options) {
+                              const std::vector<char>& surfaceCorners, const LayoutTopologyOptions& options,
+                              const std::vector<int>& lineOf) {
   const int F = static_cast<int>(mesh.n_faces());
   const int V = static_cast<int>(mesh.n_vertices());
   const int H = static_cast<int>(mesh.n_halfedges());
@@ -99,12 +100,16 @@ LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeC
 
   // Nodes.
   LayoutTopology topo;
+  topo.lineOf = lineOf;
   topo.isNode.assign(V, 0);
+  auto lineOfEdge = [&](OpenMesh::EdgeHandle e) {
+    return mesh.is_boundary(e) ? kBoundaryCut : cutLine(edgeCut[e.idx()], lineOf);
+  };
   std::vector<int> valence(V, 0), firstId(V, kNoCut);
   std::vector<char> mixed(V, 0);
   for (auto e : mesh.edges()) {
     if (!isCut(e)) continue;
-    int id = mesh.is_boundary(e) ? kBoundaryCut : edgeCut[e.idx()];
+    int id = lineOfEdge(e);
     for (int s = 0; s < 2; ++s) {
       int v = mesh.to_vertex_handle(mesh.halfedge_handle(e, s)).idx();
       ++valence[v];
@@ -215,6 +220,10 @@ LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeC
     size_t first = std::min_element(lp.begin(), lp.end()) - lp.begin();
     std::rotate(lp.begin(), lp.begin() + first, lp.end());
     std::rotate(wl.begin(), wl.begin() + first, wl.end());
+    // The line of the loop's edge leaving each position.
+    std::vector<int> outLine(wl.size());
+    for (size_t i = 0; i < wl.size(); ++i)
+      outLine[i] = lineOfEdge(mesh.edge_handle(OpenMesh::HalfedgeHandle(outgoing.at(wl[i]).first)));
     patch.properDisk = true;
     patch.loop = lp;
     const int L = static_cast<int>(lp.size());
@@ -248,7 +257,12 @@ LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeC
                        : M_PI;
       double coarse = wedgeAngle[wl[i]];
       node.angle = coarse > M_PI ? 2 * M_PI - phi : phi;
-      node.quarterTurns = std::clamp(static_cast<int>(std::lround(node.angle / (M_PI / 2))), 1, 3);
+      const int lineIn = outLine[(i + L - 1) % L], lineOut = outLine[i];
+      bool corner;
+      if (lineIn != lineOut) corner = true;
+      else if (lineIn == kBoundaryCut) corner = !surfaceCorners.empty() && surfaceCorners[lp[i]];
+      else corner = false;
+      node.quarterTurns = !corner ? 2 : (node.angle > 1.25 * M_PI ? 3 : 1);
       patch.nodes.push_back(node);
     }
     for (int k = 0; k < static_cast<int>(patch.nodes.size()); ++k)

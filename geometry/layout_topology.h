@@ -1,8 +1,9 @@
 #pragma once
 // The patches of a layout drawn on a mesh (paper Section 3.3): the surface is cut along the
 // boundary and along the traced paths (chains of mesh edges); the patches are the connected sets
-// of faces between the cuts, their corners the layout nodes where the patch boundary turns by
-// about a quarter turn, their sides the boundary chains between corners.
+// of faces between the cuts, their corners the layout nodes where the patch boundary passes from
+// one path (or line) to another, their sides the boundary chains between corners. A path that
+// runs straight through a node (a T-junction seen from its side) does not make a corner there.
 
 #include <array>
 #include <vector>
@@ -29,6 +30,9 @@ struct LayoutTopologyOptions {
 
 /// A node on a patch's boundary and the patch's interior angle there in quarter turns
 /// (1: convex corner, 2: straight, i.e. a T-junction seen from this patch, 3: concave corner).
+/// A node is straight for a patch when the patch's boundary runs through it on one line (the
+/// same path, or the pieces of one path), or along the mesh boundary away from a corner of the
+/// surface; otherwise it is a corner, concave when the patch's angle there exceeds 225 degrees.
 struct PatchNode {
   int loopIndex = 0;   ///< position in PatchTopology::loop
   int vertex = -1;     ///< mesh vertex
@@ -61,7 +65,14 @@ struct LayoutTopology {
   std::vector<int> facePatch;           ///< per face: its patch
   std::vector<PatchTopology> patches;   ///< ordered by their smallest face
   std::vector<char> isNode;             ///< per vertex: a layout node
+  std::vector<int> lineOf;              ///< the lines of the path ids (as given to extractPatches)
 };
+
+/// The line of a cut value: kBoundaryCut, or the line of path id c (c itself when lineOf does
+/// not name it).
+inline int cutLine(int c, const std::vector<int>& lineOf) {
+  return c < 0 ? c : (c < static_cast<int>(lineOf.size()) ? lineOf[c] : c);
+}
 
 /// Boundary vertices of the mesh where its boundary turns by more than `angle` (a window of two
 /// edges each side, the sharpest vertex of the window): the corners of the input surface.
@@ -70,12 +81,13 @@ std::vector<char> boundaryCorners(const TriMesh& mesh, double angle);
 /// Per edge kBoundaryCut for boundary edges, kNoCut otherwise.
 std::vector<int> boundaryCuts(const TriMesh& mesh);
 
-/// The patches of the layout given by `edgeCut` (per edge, see kNoCut). Nodes: vertices on cut
-/// edges whose number of cut edges is not 2, input corners (`surfaceCorners`, per vertex), and
-/// vertices where two different paths meet.
+/// The patches of the layout given by `edgeCut` (per edge, see kNoCut). `lineOf` maps path ids
+/// to lines (pieces of one path that was cut up share its line; empty: every path is its own
+/// line). Nodes: vertices on cut edges whose number of cut edges is not 2, input corners
+/// (`surfaceCorners`, per vertex), and vertices where two different lines meet.
 LayoutTopology extractPatches(const TriMesh& mesh, const std::vector<int>& edgeCut,
                               const std::vector<char>& surfaceCorners,
-                              const LayoutTopologyOptions& options = {});
+                              const LayoutTopologyOptions& options = {}, const std::vector<int>& lineOf = {});
 
 /// The quad region of a quad patch for fitPatch: the patch's vertices and faces, its four sides.
 QuadRegion toQuadRegion(const TriMesh& mesh, const PatchTopology& patch);

@@ -85,6 +85,7 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
   a.deltaB = kInf;
   if (static_cast<int>(p.faces.size()) < options_.minFaces) {
     a.why = "too small";
+    a.tooSmall = true;
     return a;
   }
   if (!p.properDisk) {
@@ -105,12 +106,14 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
   auto plans = planQuadSubdivision(mesh_, edgeCut, topo, {id}, singular_, options_.virtualSplit, &failures);
   if (plans.empty()) {
     a.why = failures.empty() ? "cannot be split into quads" : failures[0];
+    a.tooSmall = p.corners.size() >= 3;  // a disk with enough corners but no room for spokes
     return a;
   }
   std::vector<std::array<std::vector<int>, 4>> meshSides;
   auto regions = subQuadRegions(mesh_, edgeCut, surfaceCorners_, topo, plans[0], &meshSides);
   if (!regions) {
     a.why = regions.status().message();
+    a.tooSmall = true;
     return a;
   }
   a.splittable = true;
@@ -122,6 +125,7 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
     if (r.faces.rows() < options_.minFaces) {
       worst = kInf;
       a.why = "a sub-quad is too small";
+      a.tooSmall = true;
       break;
     }
     worst = std::max(worst, quadDeltaB(r, options_.fit, nullptr, &a.why));

@@ -19,8 +19,8 @@ struct AssessmentOptions {
   double epsS = 0.0025;  ///< epsilon_s (paper Section 4 default; normalised units, squared)
   PatchFitOptions fit;   ///< delta_b (paper defaults)
   /// The virtual subdivision of a non-quad patch: one round of centre / split-point refinement
-  /// (the final subdivision runs the paper's five).
-  QuadSubdivisionOptions virtualSplit = {1, 0.15, false};
+  /// measured in the LSCM map (the final subdivision runs the paper's five, in the ARAP map).
+  QuadSubdivisionOptions virtualSplit = {1, 0.15, false, false};
   int minFaces = 8;      ///< patches with fewer faces are not fitted (they fail)
   /// The inner sides of an assessed patch are traced paths, zigzag chains of mesh edges that the
   /// final layout smooths (path_embedding.h); delta_b is measured with those sides smoothed in
@@ -36,6 +36,10 @@ struct PatchAssessment {
   bool pass = false;
   bool quad = false;        ///< assessed as a quad (else through a virtual subdivision)
   bool splittable = false;  ///< non-quad: a virtual quad subdivision exists
+  /// Cannot be fitted for want of room (too few faces, a side without a vertex inside it, no
+  /// disjoint spokes): further cuts would not help. Not set for a patch that is only not a disk
+  /// or has fewer than three corners, which later cuts can mend.
+  bool tooSmall = false;
   int subQuads = 0;
   /// Quad: its delta_b; non-quad: the largest delta_b of its sub-quads; +inf when it cannot be
   /// fitted (not a disk, too small, not splittable, fit failed).

@@ -108,12 +108,13 @@ Result<Eigen::MatrixX2d> lscmOntoRegularPolygon(const DiskMesh& disk, const std:
   return uv;
 }
 
-Result<Eigen::MatrixX2d> arapMap(const DiskMesh& disk) {
+Result<Eigen::MatrixX2d> arapMap(const DiskMesh& disk, int iterations) {
   SM sm;
   HD bhd;
   ROTPATCH_RETURN_IF_ERROR(buildSurfaceMesh(disk, sm, bhd));
   auto uvmap = sm.add_property_map<VD, Kernel::Point_2>("v:uv").first;
-  SMP::ARAP_parameterizer_3<SM> arap;
+  using Arap = SMP::ARAP_parameterizer_3<SM>;
+  Arap arap(Arap::Border_parameterizer(), Arap::Solver_traits(), 1000, static_cast<unsigned>(std::max(1, iterations)));
   SMP::Error_code err = SMP::parameterize(sm, arap, bhd, uvmap);
   if (err != SMP::OK)
     return Status::notConverged(std::string("parameterisation: ARAP failed: ") + SMP::get_error_message(err));

@@ -30,7 +30,8 @@ Eigen::MatrixX2d regularPolygonBorder(const DiskMesh& disk, const std::vector<in
 /// if CGAL reports an error, (kInvalidInput) for fewer than two corners or a malformed disk.
 Result<Eigen::MatrixX2d> lscmOntoRegularPolygon(const DiskMesh& disk, const std::vector<int>& cornerPositions);
 
-/// The ARAP map of the disk (free border, CGAL's defaults: lambda 1000, 50 iterations). #V x 2.
-Result<Eigen::MatrixX2d> arapMap(const DiskMesh& disk);
+/// The ARAP map of the disk (free border, CGAL's lambda 1000, `iterations` local/global steps).
+/// #V x 2.
+Result<Eigen::MatrixX2d> arapMap(const DiskMesh& disk, int iterations = 50);
 
 }  // namespace rotpatch

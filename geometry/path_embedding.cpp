@@ -184,6 +184,7 @@ EmbeddedLayout embedPaths(const LayoutState& state, const EmbeddingOptions& opti
     if (embedSide(out.mesh, side.vertices, pairs, isNode, options)) ++out.sidesSmoothed;
     else ++out.sidesKept;
   }
+  out.lineOf = state.lineOf();
   out.surfaceCorners = state.surfaceCorners();
   out.surfaceCorners.resize(out.mesh.n_vertices(), 0);
   out.edgeCut.assign(out.mesh.n_edges(), kNoCut);

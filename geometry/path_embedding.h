@@ -31,6 +31,7 @@ struct EmbeddedLayout {
   TriMesh mesh;
   std::vector<int> edgeCut;          ///< per edge of mesh (path ids, kBoundaryCut, kNoCut)
   std::vector<char> surfaceCorners;  ///< per vertex of mesh
+  std::vector<int> lineOf;           ///< per path id its line (as in the layout)
   int sidesSmoothed = 0;             ///< sides embedded along their smoothed curve
   int sidesKept = 0;                 ///< sides left on their original edges
 };

@@ -228,7 +228,7 @@ std::optional<TracedPath> PathTracer::shortest(int source, bool loop,
     auto [d, n] = pq.top();
     pq.pop();
     if (d > dist[n]) continue;
-    if (d >= best) break;
+    if (d >= best || d > options_.maxCost) break;
     const int v = nodeVertex(n);
     if (!loop && n != source && isDestination_[n]) {
       best = d;

@@ -47,6 +47,9 @@ struct PathTracerOptions {
   /// Boundary vertices whose boundary turns by more than this are corners: no path starts or
   /// ends there (radians).
   double cornerAngle = 40.0 * M_PI / 180.0;
+  /// Paths costlier than this are not traced (the search stops): spirals around singularities
+  /// (normalised units; the longest bounding-box edge is 1).
+  double maxCost = 3.0;
 };
 
 /// A traced path: a chain of mesh edges. For a loop, vertices.front() == vertices.back().

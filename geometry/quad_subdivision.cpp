@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <map>
 #include <queue>
 #include <unordered_map>
@@ -45,7 +46,8 @@ struct Work {
 
 // Dijkstra over the patch from local vertex s; `interiorOnly` restricts to uncut edges.
 std::vector<double> distances(const Work& w, int s, bool interiorOnly, std::vector<int>* parent = nullptr,
-                              const std::vector<char>* blocked = nullptr, int target = -1) {
+                              const std::vector<char>* blocked = nullptr, int target = -1,
+                              const std::function<double(int, int, double)>* weight = nullptr) {
   const int n = static_cast<int>(w.verts.size());
   std::vector<double> d(n, kInf);
   if (parent) parent->assign(n, -1);
@@ -63,7 +65,7 @@ std::vector<double> distances(const Work& w, int s, bool interiorOnly, std::vect
       if (interiorOnly && !nb.interior) continue;
       if (blocked && (*blocked)[nb.to] && nb.to != target) continue;
       if (interiorOnly && w.onBorder[nb.to] && nb.to != target) continue;
-      double nd = dv + nb.length;
+      double nd = dv + (weight ? (*weight)(v, nb.to, nb.length) : nb.length);
       if (nd < d[nb.to]) {
         d[nb.to] = nd;
         if (parent) (*parent)[nb.to] = v;
@@ -157,10 +159,14 @@ Status prepare(const TriMesh& mesh, const std::vector<int>& edgeCut, const Layou
   for (int c : p.corners) cornerPos.push_back(p.nodes[c].loopIndex);
   auto lscm = lscmOntoRegularPolygon(disk, cornerPos);
   if (!lscm) return lscm.status();
-  auto arap = arapMap(disk);
-  if (!arap) return arap.status();
   w.lscm = std::move(lscm.value());
-  w.arap = std::move(arap.value());
+  if (options.useArap) {
+    auto arap = arapMap(disk, options.arapIterations);
+    if (!arap) return arap.status();
+    w.arap = std::move(arap.value());
+  } else {
+    w.arap = w.lscm;  // the angle and distance criteria then use the LSCM map
+  }
   for (int k = 0; k < nc; ++k)
     w.polygon.emplace_back(std::cos(2 * M_PI * k / nc), std::sin(2 * M_PI * k / nc));
   // Initial centre: the only singularity inside, else the vertex at the polygon's centre.
@@ -342,24 +348,45 @@ std::vector<PatchSplitPlan> planQuadSubdivision(const TriMesh& mesh, const std::
     plan.centre = w.verts[w.centre];
     plan.cornerNodes = w.cornerNodes;
     plan.angleError = w.angleError;
-    std::vector<char> used(w.verts.size(), 0);
-    bool ok = true;
-    for (int k = 0; k < nc && ok; ++k) {
-      const int target = w.local.at(w.sides[k][w.split[k]]);
-      plan.splitVertex.push_back(w.verts[target]);
-      std::vector<int> parent;
-      auto d = distances(w, w.centre, true, &parent, &used, target);
-      if (d[target] == kInf) {
-        ok = false;
-        break;
+    // Spokes: shortest edge paths that follow the straight segments centre -> split point of the
+    // patch's map (disjoint but for the centre in a convex map), each kept off the others; if
+    // that fails, plain shortest paths.
+    double uvEdge = 0;
+    int uvEdges = 0;
+    for (size_t a = 0; a < w.adj.size(); ++a)
+      for (const Neighbour& nb : w.adj[a]) uvEdge += (w.arap.row(a) - w.arap.row(nb.to)).norm(), ++uvEdges;
+    uvEdge = uvEdges ? uvEdge / uvEdges : 1.0;
+    bool ok = false;
+    for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+      ok = true;
+      plan.splitVertex.clear();
+      plan.spokes.clear();
+      std::vector<char> used(w.verts.size(), 0);
+      for (int k = 0; k < nc && ok; ++k) {
+        const int target = w.local.at(w.sides[k][w.split[k]]);
+        plan.splitVertex.push_back(w.verts[target]);
+        const Vec2 A = w.arap.row(w.centre).transpose(), B = w.arap.row(target).transpose();
+        std::function<double(int, int, double)> guided = [&](int a, int b, double len) {
+          const Vec2 m = 0.5 * (w.arap.row(a) + w.arap.row(b)).transpose();
+          const Vec2 d = B - A;
+          const double t = d.squaredNorm() > 0 ? std::clamp((m - A).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+          const double off = (A + t * d - m).norm() / uvEdge;
+          return len * (1 + 2 * off * off);
+        };
+        std::vector<int> parent;
+        auto d = distances(w, w.centre, true, &parent, &used, target, attempt == 0 ? &guided : nullptr);
+        if (d[target] == kInf) {
+          ok = false;
+          break;
+        }
+        std::vector<int> chain;
+        for (int v = target; v >= 0; v = parent[v]) chain.push_back(v);
+        std::reverse(chain.begin(), chain.end());
+        for (size_t q = 1; q + 1 < chain.size(); ++q) used[chain[q]] = 1;
+        std::vector<int> spoke;
+        for (int v : chain) spoke.push_back(w.verts[v]);
+        plan.spokes.push_back(std::move(spoke));
       }
-      std::vector<int> chain;
-      for (int v = target; v >= 0; v = parent[v]) chain.push_back(v);
-      std::reverse(chain.begin(), chain.end());
-      for (size_t s = 1; s + 1 < chain.size(); ++s) used[chain[s]] = 1;
-      std::vector<int> spoke;
-      for (int v : chain) spoke.push_back(w.verts[v]);
-      plan.spokes.push_back(std::move(spoke));
     }
     if (!ok) {
       if (failures) failures->push_back("patch " + std::to_string(w.patch) + ": no disjoint spokes");
@@ -388,7 +415,7 @@ Result<std::vector<QuadRegion>> subQuadRegions(const TriMesh& mesh, const std::v
   int id = 0;
   for (int c : cuts) id = std::max(id, c + 1);
   cutSpokes(mesh, plan, id, cuts);
-  LayoutTopology sub = extractPatches(mesh, cuts, surfaceCorners);
+  LayoutTopology sub = extractPatches(mesh, cuts, surfaceCorners, {}, topo.lineOf);
   const PatchTopology& p = topo.patches[plan.patch];
   const int nc = static_cast<int>(plan.cornerNodes.size());
   std::vector<QuadRegion> out;

@@ -20,6 +20,11 @@ struct QuadSubdivisionOptions {
   int rounds = 5;            ///< centre / split-point refinement rounds (paper: five suffice)
   double sideMargin = 0.15;  ///< split points stay this fraction of a side's length from its ends
   bool averageSharedSides = true;  ///< average the split points of sides shared by two patches
+  /// Measure the quad angles (centre criterion) and the distances (split-point refinement) in
+  /// the ARAP map, as the paper does; false uses the LSCM map (cheaper, not isometric: for the
+  /// virtual subdivision of the assessment).
+  bool useArap = true;
+  int arapIterations = 20;  ///< of CGAL's ARAP (local/global steps)
 };
 
 /// How one non-quad patch is split into quads: a centre vertex joined by spokes to one split

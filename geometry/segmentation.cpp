@@ -100,7 +100,8 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   // Smoothing and embedding; the final patches.
   t = Clock::now();
   EmbeddedLayout embedded = embedPaths(state, o.embedding);
-  LayoutTopology topo = extractPatches(embedded.mesh, embedded.edgeCut, embedded.surfaceCorners, o.topology);
+  LayoutTopology topo =
+      extractPatches(embedded.mesh, embedded.edgeCut, embedded.surfaceCorners, o.topology, embedded.lineOf);
   bool allQuads = topo.patches.size() == state.topology().patches.size();
   for (const auto& p : topo.patches) allQuads = allQuads && p.isQuad;
   if (!allQuads) {

@@ -106,8 +106,11 @@ TEST(Segmentation, ExactRotationalPatchGivesOnePatch) {
   }
 }
 
-// Free-form surfaces: pure quad layouts with every patch within eps_s.
+// Free-form surfaces: pure quad layouts with every patch within eps_s. At the default eps_s
+// (an RMS of 5% of the model size) these gentle surfaces are nearly one patch; a tenth of it
+// makes the layout work.
 TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
+  const double eps = 2.5e-4;
   struct Case {
     const char* name;
     examples::SurfaceFn f;
@@ -120,11 +123,12 @@ TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
     g.seed = 3;
     auto m = examples::randomRigidMotion(11);
     SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(c.f(u, v)); }, g);
-    auto layout = segment(fx.mesh, testOptions());
+    auto layout = segment(fx.mesh, testOptions(eps));
     ASSERT_TRUE(layout.isOk()) << layout.status().message();
     expectValidLayout(*layout);
+    EXPECT_GE(layout->patches.size(), 2u) << layout->message;
     EXPECT_TRUE(layout->converged) << layout->message;
-    for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, 0.0025) << "patch " << p.id;
+    for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, eps) << "patch " << p.id;
   }
 }
 
