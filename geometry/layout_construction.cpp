@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace rotpatch {
@@ -94,11 +95,16 @@ InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPa
       break;
     }
     // Candidates that cut a failing patch and do not run along an existing path, farthest first.
-    std::vector<std::pair<double, int>> scored;
+    struct Scored {
+      bool preferred;
+      double score;
+      int index;
+    };
+    std::vector<Scored> scored;
     for (size_t i = 0; i < pool.size(); ++i) {
       if (used[i]) continue;
       const LayoutPath& c = pool[i];
-      bool cuts = false, along = false;
+      bool cuts = false, along = false, cutsPassing = false;
       for (int e : state.chainEdges(c.vertices)) {
         if (state.edgeCut()[e] != kNoCut) {
           along = true;
@@ -108,18 +114,22 @@ InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPa
         int pf = topo.facePatch[mesh.face_handle(h).idx()];
         int pg = topo.facePatch[mesh.opposite_face_handle(h).idx()];
         if (pf == pg && failing[pf]) cuts = true;
+        if (pf == pg && !failing[pf]) cutsPassing = true;
       }
       if (along || !cuts || runsAlongExisting(state, c)) continue;
       double sum = 0;
       auto nodes = pathNodes(c, false);
       for (int n : nodes) sum += std::min(dist[n], options.unreachableDistance);
-      scored.emplace_back(nodes.empty() ? 0.0 : sum / nodes.size(), static_cast<int>(i));
+      const bool preferred = !(options.preferFailingOnly && cutsPassing);
+      scored.push_back({preferred, nodes.empty() ? 0.0 : sum / nodes.size(), static_cast<int>(i)});
     }
-    std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) {
-      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
+      if (a.preferred != b.preferred) return a.preferred;
+      return a.score > b.score || (a.score == b.score && a.index < b.index);
     });
     bool insertedOne = false;
-    for (auto [score, i] : scored) {
+    for (const Scored& sc : scored) {
+      const int i = sc.index;
       used[i] = 1;
       const int id = state.addPath(pool[i]);
       state.update();
@@ -191,6 +201,86 @@ int removeRedundantPaths(PatchAssessor& assessor, LayoutState& state) {
     }
   }
   return removed;
+}
+
+}  // namespace rotpatch
+
+namespace rotpatch {
+
+int exchangeBracketingPaths(const std::vector<LayoutPath>& pool, PatchAssessor& assessor, LayoutState& state,
+                            int maxCandidates) {
+  const TriMesh& mesh = state.mesh();
+  int exchanges = 0;
+  state.update();
+  auto sidePath = [&](const std::vector<int>& side) {
+    // The one field-traced path the side runs along, or -1 (boundary, spoke, several paths).
+    int id = -2;
+    for (size_t i = 0; i + 1 < side.size(); ++i) {
+      auto h = mesh.find_halfedge(OpenMesh::VertexHandle(side[i]), OpenMesh::VertexHandle(side[i + 1]));
+      const int c = state.edgeCut()[mesh.edge_handle(h).idx()];
+      if (c < 0 || state.paths()[c].kind == LayoutPath::Kind::kSpoke) return -1;
+      if (id == -2) id = c;
+      else if (id != c) return -1;
+    }
+    return id < 0 ? -1 : id;
+  };
+  for (int round = 0; round < 32; ++round) {
+    bool changed = false;
+    const LayoutTopology& topo = state.topology();
+    for (int t = 0; t < static_cast<int>(topo.patches.size()) && !changed; ++t) {
+      const PatchTopology& T = topo.patches[t];
+      if (!T.isQuad) continue;
+      const auto sides = T.sides();
+      for (int k = 0; k < 2 && !changed; ++k) {
+        const int A = sidePath(sides[k]), B = sidePath(sides[k + 2]);
+        if (A < 0 || B < 0 || A == B) continue;
+        // The patches across A and B must both be larger than T (T is the thin one between).
+        auto acrossSize = [&](const std::vector<int>& side) {
+          auto h = mesh.find_halfedge(OpenMesh::VertexHandle(side[0]), OpenMesh::VertexHandle(side[1]));
+          auto g = mesh.opposite_face_handle(h);
+          return g.is_valid() ? topo.patches[topo.facePatch[g.idx()]].faces.size() : size_t(0);
+        };
+        if (T.faces.size() >= std::max(acrossSize(sides[k]), acrossSize(sides[k + 2]))) continue;
+        // Candidates across T, most edges inside it first.
+        std::vector<std::pair<int, int>> cands;
+        for (size_t q = 0; q < pool.size(); ++q) {
+          int inside = 0;
+          for (int e : state.chainEdges(pool[q].vertices)) {
+            auto h = mesh.halfedge_handle(OpenMesh::EdgeHandle(e), 0);
+            OpenMesh::FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
+            if (f.is_valid() && g.is_valid() && state.edgeCut()[e] == kNoCut && topo.facePatch[f.idx()] == t &&
+                topo.facePatch[g.idx()] == t)
+              ++inside;
+          }
+          if (inside > 0) cands.emplace_back(-inside, static_cast<int>(q));
+        }
+        std::sort(cands.begin(), cands.end());
+        if (static_cast<int>(cands.size()) > maxCandidates) cands.resize(maxCandidates);
+        const std::vector<int> edgesA = state.pathEdges(A), edgesB = state.pathEdges(B);
+        for (auto [neg, q] : cands) {
+          LayoutState trial = state;
+          trial.removePath(A);
+          trial.removePath(B);
+          if (runsAlongExisting(trial, pool[q])) continue;
+          const int id = trial.addPath(pool[q]);
+          trial.update();
+          std::vector<int> edges = trial.pathEdges(id);
+          edges.insert(edges.end(), edgesA.begin(), edgesA.end());
+          edges.insert(edges.end(), edgesB.begin(), edgesB.end());
+          const std::vector<int> along = trial.patchesAlong(edges);
+          auto as = assessor.assess(trial.edgeCut(), trial.topology(), along);
+          const bool ok = std::all_of(as.begin(), as.end(), [](const PatchAssessment& x) { return x.pass; });
+          if (!ok) continue;
+          state = std::move(trial);
+          ++exchanges;
+          changed = true;
+          break;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  return exchanges;
 }
 
 }  // namespace rotpatch

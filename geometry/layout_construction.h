@@ -30,6 +30,11 @@ struct InsertionOptions {
   /// Distance given to graph nodes that no inserted path reaches (other layers without a
   /// singularity to pass through): farther than anything reachable (normalised units).
   double unreachableDistance = 4.0;
+  /// Among the candidates that cut a failing patch, first those that cut no patch that passes
+  /// (farthest first within each group). The paper ranks all by distance alone; this keeps a
+  /// path from splitting patches that are already fine (for example a path along a whole
+  /// canopy to cut one thin failing patch), which the simplification would have to undo.
+  bool preferFailingOnly = true;
 };
 
 /// How the insertion ended.
@@ -50,6 +55,15 @@ InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPa
 /// Removes redundant field-traced paths, last inserted first, where all patches merged by the
 /// removal pass. Returns the number removed.
 int removeRedundantPaths(PatchAssessor& assessor, LayoutState& state);
+
+/// Path exchange (an addition to the paper's simplification): a quad patch between two paths on
+/// opposite sides, smaller than the larger of the patches across them, is what insertion leaves
+/// where it bracketed a crease between two rotational parts without a path on the crease itself;
+/// neither path's removal merges it away. The two paths are replaced with one candidate across
+/// the patch when the patches along the three paths then all pass. Returns the number of
+/// exchanges.
+int exchangeBracketingPaths(const std::vector<LayoutPath>& pool, PatchAssessor& assessor, LayoutState& state,
+                            int maxCandidates = 6);
 
 /// True if `path` would run along an active path of `state`: it uses a cut edge, or meets an
 /// active field-traced path at a vertex in a parallel field direction.

@@ -7,7 +7,7 @@
 namespace rotpatch {
 
 LayoutState::LayoutState(const TriMesh& mesh, std::vector<char> surfaceCorners, const LayoutTopologyOptions& topology)
-    : mesh_(mesh),
+    : mesh_(&mesh),
       surfaceCorners_(std::move(surfaceCorners)),
       topology_(topology),
       edgeCut_(boundaryCuts(mesh)),
@@ -25,9 +25,9 @@ std::vector<int> LayoutState::activePaths() const {
 std::vector<int> LayoutState::chainEdges(const std::vector<int>& chain) const {
   std::vector<int> out;
   for (size_t i = 0; i + 1 < chain.size(); ++i) {
-    auto h = mesh_.find_halfedge(OpenMesh::VertexHandle(chain[i]), OpenMesh::VertexHandle(chain[i + 1]));
+    auto h = mesh_->find_halfedge(OpenMesh::VertexHandle(chain[i]), OpenMesh::VertexHandle(chain[i + 1]));
     ROTPATCH_ASSERT(h.is_valid(), "consecutive path vertices must be adjacent");
-    out.push_back(mesh_.edge_handle(h).idx());
+    out.push_back(mesh_->edge_handle(h).idx());
   }
   return out;
 }
@@ -79,13 +79,13 @@ void LayoutState::restorePath(int id) {
   mark(id, true);
 }
 
-void LayoutState::update() { topo_ = extractPatches(mesh_, edgeCut_, surfaceCorners_, topology_, lineOf_); }
+void LayoutState::update() { topo_ = extractPatches(*mesh_, edgeCut_, surfaceCorners_, topology_, lineOf_); }
 
 std::vector<int> LayoutState::patchesAlong(const std::vector<int>& edges) const {
   std::vector<int> out;
   for (int e : edges)
     for (int s = 0; s < 2; ++s) {
-      auto f = mesh_.face_handle(mesh_.halfedge_handle(OpenMesh::EdgeHandle(e), s));
+      auto f = mesh_->face_handle(mesh_->halfedge_handle(OpenMesh::EdgeHandle(e), s));
       if (f.is_valid()) out.push_back(topo_.facePatch[f.idx()]);
     }
   std::sort(out.begin(), out.end());

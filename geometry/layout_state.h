@@ -23,7 +23,7 @@ class LayoutState {
  public:
   LayoutState(const TriMesh& mesh, std::vector<char> surfaceCorners, const LayoutTopologyOptions& topology = {});
 
-  const TriMesh& mesh() const { return mesh_; }
+  const TriMesh& mesh() const { return *mesh_; }
   const std::vector<char>& surfaceCorners() const { return surfaceCorners_; }
   const std::vector<int>& edgeCut() const { return edgeCut_; }
   const std::vector<LayoutPath>& paths() const { return paths_; }
@@ -58,7 +58,7 @@ class LayoutState {
  private:
   void mark(int id, bool on);
 
-  const TriMesh& mesh_;
+  const TriMesh* mesh_;
   std::vector<char> surfaceCorners_;
   LayoutTopologyOptions topology_;
   std::vector<int> edgeCut_;

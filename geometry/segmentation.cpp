@@ -79,6 +79,8 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.timeInsertion = since(t);
   t = Clock::now();
   stats.pathsRemoved = removeRedundantPaths(assessor, state);
+  stats.pathsExchanged = exchangeBracketingPaths(pool, assessor, state);
+  if (stats.pathsExchanged > 0) stats.pathsRemoved += removeRedundantPaths(assessor, state);
   stats.timeSimplification = since(t);
 
   // Quad subdivision, then removal of patch sides.
@@ -162,7 +164,8 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   m << layout.patches.size() << " quad patches, largest delta_b " << largest;
   if (layout.converged) m << " <= eps_s " << o.epsS;
   else m << ", " << over << " above eps_s " << o.epsS;
-  m << " (" << report.message << "; " << stats.pathsRemoved << " paths removed, " << stats.patchesSubdivided
+  m << " (" << report.message << "; " << stats.pathsRemoved << " paths removed, " << stats.pathsExchanged
+    << " exchanged, " << stats.patchesSubdivided
     << " patches split into quads, " << stats.sidesRemoved << " sides removed)";
   layout.message = m.str();
   stats.fits = assessor.fitsComputed() + static_cast<int>(layout.patches.size());

@@ -133,6 +133,20 @@ C1Sweep c1Canopy() {
   return makeC1Sweep(s, prof);
 }
 
+C1Sweep c1CanopyStrong() {
+  ArcSplineSpec s;
+  s.start = Vec2(0, 0);
+  s.heading = 0;
+  s.pieces = {{0.5, 4.0}, {-0.5, 4.0}, {0.5, 4.0}};
+  const double w = 0.45;
+  Eigen::MatrixX2d prof(4, 2);
+  prof << -3.2 * w, 0.0,  //
+      -2.0 * w, 3.4 * w,  //
+      2.2 * w, 3.6 * w,   //
+      3.3 * w, 0.3 * w;
+  return makeC1Sweep(s, prof);
+}
+
 C1Sweep c1Ring() {
   // Four-centre oval: small arcs (radius r) about (+-c, 0), large arcs about (0, -+d).
   const double c = 3.0, d = 4.0, r = 5.0;

@@ -53,6 +53,12 @@ C1Sweep makeC1Sweep(const ArcSplineSpec& spline, const Eigen::MatrixX2d& profile
 /// An open canopy over an S-shaped spline of three arcs (radii 8, 6 and 9) with an arched
 /// profile about 6.5 wide and 3 high.
 C1Sweep c1Canopy();
+/// A tighter canopy with a strong curvature contrast: three arcs of radius 2 turning left, right,
+/// left (curvatures +0.5, -0.5, +0.5, length 4 each) with the canopy's profile scaled by 0.45
+/// (about 2.9 wide, 1.6 high). Unlike c1Canopy, whose gentle arcs fit one rotational patch
+/// together within 1e-4, no two of its arcs fit one patch at small epsilon_s (the segmentation
+/// tests).
+C1Sweep c1CanopyStrong();
 /// A closed ring wall over a four-centre oval (four arcs); cylinder topology.
 C1Sweep c1Ring();
 

@@ -132,6 +132,44 @@ TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
   }
 }
 
+// A C1 assembly of three rotational patches (paper Section 4.2) at an eps_s small enough that no
+// two of its arcs fit one patch (two neighbouring arcs give delta_b ~ 1e-3): at most four patches,
+// and every true seam runs along a layout boundary. The seam's distance to the nearest layout
+// boundary is within two mean edge lengths on average along the seam and within four at its
+// worst point (the smoothed paths wander by about an edge; over eight samplings with rigid
+// motions the average stayed below 1.9 edges and the worst point below 3.6).
+TEST(Segmentation, C1AssemblyGivesItsArcs) {
+  const examples::C1Sweep sweep = examples::c1CanopyStrong();
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(seed);
+    auto m = examples::randomRigidMotion(seed);
+    PolygonSoup soup = sweep.sample(1300, seed);
+    examples::applyMotion(soup, m);
+    auto in = makeInputSurface(std::move(soup), "c1");
+    ASSERT_TRUE(in.isOk());
+    const double h = testing::meanEdgeLength(in->mesh);
+    auto layout = segment(in->mesh, testOptions(1e-5));
+    ASSERT_TRUE(layout.isOk()) << layout.status().message();
+    expectValidLayout(*layout);
+    EXPECT_LE(layout->patches.size(), 4u) << layout->message;
+    EXPECT_GE(layout->patches.size(), 3u) << layout->message;
+    EXPECT_TRUE(layout->converged) << layout->message;
+    LayoutBoundary boundary(*layout);
+    int s = 0;
+    for (const auto& seam : sweep.seams(32)) {
+      SCOPED_TRACE("seam " + std::to_string(s++));
+      double worst = 0, mean = 0;
+      for (const Vec3& q : seam) {
+        const double d = boundary.distance(in->transform.toNormalized(m.apply(q)));
+        worst = std::max(worst, d);
+        mean += d / seam.size();
+      }
+      EXPECT_LT(mean, 2 * h);
+      EXPECT_LT(worst, 4 * h);
+    }
+  }
+}
+
 // A cylinder-topology tower: a valid quad layout, which needs border-to-border paths between
 // the two boundary loops and, where the rings fail, loops around.
 TEST(Segmentation, TowerGivesAQuadLayout) {
