@@ -22,25 +22,49 @@ double quadDeltaB(const QuadRegion& region, const PatchFitOptions& options, Patc
   return std::isfinite(r->deltaB) ? r->deltaB : kInf;
 }
 
-void taubinSmooth(std::vector<Vec3>& x, int iterations) {
+void taubinSmooth(std::vector<Vec3>& x, int iterations, const std::vector<Vec3>& normals) {
   const size_t n = x.size();
   if (n < 3) return;
   std::vector<Vec3> y(n);
   for (int it = 0; it < iterations; ++it)
     for (double step : {0.5, -0.53}) {
       y = x;
-      for (size_t i = 1; i + 1 < n; ++i) y[i] = x[i] + step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
+      for (size_t i = 1; i + 1 < n; ++i) {
+        Vec3 d = step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
+        if (!normals.empty()) {
+          // Only across the side within the surface (the zigzag), not along the normal (the
+          // surface's own shape) nor along the side.
+          const Vec3 t = (x[i + 1] - x[i - 1]).normalized();
+          Vec3 b = normals[i].cross(t);
+          const double bl = b.norm();
+          d = bl > 0 ? Vec3((d.dot(b) / (bl * bl)) * b) : Vec3::Zero();
+        }
+        y[i] = x[i] + d;
+      }
       x.swap(y);
     }
 }
 
 void smoothRegionSides(QuadRegion& region, int iterations, const std::array<bool, 4>& smooth) {
+  // Area-weighted vertex normals of the region.
+  std::vector<Vec3> vn(region.vertices.rows(), Vec3::Zero());
+  for (int f = 0; f < region.faces.rows(); ++f) {
+    const Vec3 a = region.vertices.row(region.faces(f, 0)), b = region.vertices.row(region.faces(f, 1)),
+               c = region.vertices.row(region.faces(f, 2));
+    const Vec3 n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) vn[region.faces(f, k)] += n;
+  }
+  for (auto& n : vn)
+    if (n.norm() > 0) n.normalize();
   for (int k = 0; k < 4; ++k) {
     if (!smooth[k]) continue;
     const auto& side = region.sides[k];
-    std::vector<Vec3> x;
-    for (int v : side) x.push_back(region.vertices.row(v).transpose());
-    taubinSmooth(x, iterations);
+    std::vector<Vec3> x, normals;
+    for (int v : side) {
+      x.push_back(region.vertices.row(v).transpose());
+      normals.push_back(vn[v]);
+    }
+    taubinSmooth(x, iterations, normals);
     for (size_t i = 1; i + 1 < side.size(); ++i) region.vertices.row(side[i]) = x[i].transpose();
   }
 }

@@ -79,11 +79,13 @@ class PatchAssessor {
 };
 
 /// Taubin smoothing (lambda 0.5, mu -0.53: the zigzag goes, the side's own curvature stays) of a
-/// polyline in place, ends fixed: `iterations` pairs of steps.
-void taubinSmooth(std::vector<Vec3>& points, int iterations);
+/// polyline in place, ends fixed: `iterations` pairs of steps. With `normals` (per point, the
+/// surface normal) each step only moves a point across the polyline within the surface.
+void taubinSmooth(std::vector<Vec3>& points, int iterations, const std::vector<Vec3>& normals = {});
 
 /// Smooths the sides k of a region with smooth[k] in place (taubinSmooth of each side's
-/// vertices, corners fixed).
+/// vertices across the side within the surface, with the region's vertex normals; corners
+/// fixed).
 void smoothRegionSides(QuadRegion& region, int iterations, const std::array<bool, 4>& smooth = {true, true, true, true});
 
 /// delta_b of one quad region, or +inf (with `why`) when fitPatch rejects it.

@@ -81,6 +81,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.pathsRemoved = removeRedundantPaths(assessor, state);
   stats.pathsExchanged = exchangeBracketingPaths(pool, assessor, state);
   if (stats.pathsExchanged > 0) stats.pathsRemoved += removeRedundantPaths(assessor, state);
+  for (int id : state.activePaths()) stats.loops += state.paths()[id].kind == LayoutPath::Kind::kLoop;
   stats.timeSimplification = since(t);
 
   // Quad subdivision, then removal of patch sides.

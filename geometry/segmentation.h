@@ -46,6 +46,7 @@ struct SegmentStats {
   int inserted = 0;           ///< paths inserted
   int pathsRemoved = 0;       ///< redundant paths removed
   int pathsExchanged = 0;     ///< pairs of paths replaced by one (exchangeBracketingPaths)
+  int loops = 0;              ///< loops among the paths kept after the simplification
   int patchesSubdivided = 0;  ///< non-quad patches split into quads
   int sidesRemoved = 0;       ///< patch sides removed
   int sidesSmoothed = 0, sidesKept = 0;  ///< embedding

@@ -179,6 +179,28 @@ SurfaceFn flatSheet(double size) {
   return [=](double u, double v) -> Vec3 { return Vec3(size * u, 0.7 * size * v, 0.0); };
 }
 
+SurfaceFn bentTube(double k, double L, double r) {
+  return [=](double u, double v) -> Vec3 {
+    const double s = 2 * L * v;
+    double th, x, y;
+    if (s <= L) {
+      th = k * s;
+      x = std::sin(th) / k;
+      y = (1 - std::cos(th)) / k;
+    } else {
+      // The second arc turns the other way from the end of the first.
+      const double th1 = k * L;
+      const double cx = 2 * std::sin(th1) / k, cy = (1 - 2 * std::cos(th1)) / k;
+      th = th1 - k * (s - L);
+      x = cx - std::sin(th) / k;
+      y = cy + std::cos(th) / k;
+    }
+    const Vec3 n(-std::sin(th), std::cos(th), 0);  // left normal of the spine
+    const double a = 2 * M_PI * u;
+    return Vec3(x, y, 0) + r * (std::cos(a) * n + std::sin(a) * Vec3::UnitZ());
+  };
+}
+
 std::vector<std::string> exampleNames() {
   return {"revolution", "cylinder", "torus", "roof", "dome", "saddle", "tower", "canopy", "ring"};
 }

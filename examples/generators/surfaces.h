@@ -67,6 +67,12 @@ SurfaceFn twistedRibbon(double length = 10.0, double width = 6.0, double twist =
 /// A flat rectangle (size x 0.7 size) in the plane z = 0.
 SurfaceFn flatSheet(double size = 10.0);
 
+/// A tube of radius `radius` swept along two tangent arcs in the xy-plane (curvature +k, then
+/// -k, each of length `length`): two torus pieces that meet with a common tangent plane along the
+/// meridian circle at v = 0.5, each an exact surface of revolution about a vertical axis through
+/// its arc's centre. u runs around the tube (sample with periodicU: cylinder topology), v along it.
+SurfaceFn bentTube(double curvature = 0.5, double length = 3.0, double radius = 0.7);
+
 /// Names of the built-in surfaces for the CLI (`rotpatch example NAME`).
 std::vector<std::string> exampleNames();
 /// The built-in example `name` as a triangle mesh of about `triangles` faces; false if unknown.

@@ -170,12 +170,12 @@ TEST(Segmentation, C1AssemblyGivesItsArcs) {
   }
 }
 
-// A cylinder-topology tower: a valid quad layout, which needs border-to-border paths between
-// the two boundary loops and, where the rings fail, loops around.
+// A cylinder-topology tower (cells about square): a valid quad layout, which needs
+// border-to-border paths between its two boundary loops (a band cut once is not a disk).
 TEST(Segmentation, TowerGivesAQuadLayout) {
   examples::GridOptions g;
   g.nu = 48;
-  g.nv = 16;
+  g.nv = 36;
   g.periodicU = true;
   g.seed = 5;
   SegFixture fx = testing::makeFixture(examples::twistedTower(), g);
@@ -184,6 +184,33 @@ TEST(Segmentation, TowerGivesAQuadLayout) {
   expectValidLayout(*layout);
   EXPECT_GE(layout->patches.size(), 2u);
   EXPECT_TRUE(layout->converged) << layout->message;
+}
+
+// A bent tube (cylinder topology): two torus pieces meeting along a meridian circle. The circle is
+// found by a loop of the path graph; with two cuts along the tube it gives a quad layout in which
+// the crease runs along a layout boundary.
+TEST(Segmentation, BentTubeIsCutByALoopAtItsCrease) {
+  examples::GridOptions g;
+  g.nu = 30;
+  g.nv = 40;
+  g.periodicU = true;
+  g.seed = 2;
+  auto m = examples::randomRigidMotion(4);
+  const examples::SurfaceFn tube = examples::bentTube();
+  SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(tube(u, v)); }, g);
+  SegmentStats stats;
+  auto layout = segment(fx.mesh, testOptions(1e-4), &stats);
+  ASSERT_TRUE(layout.isOk()) << layout.status().message();
+  expectValidLayout(*layout);
+  EXPECT_TRUE(layout->converged) << layout->message;
+  EXPECT_GE(stats.loops, 1) << layout->message;
+  EXPECT_GE(layout->patches.size(), 4u);
+  LayoutBoundary boundary(*layout);
+  double mean = 0;
+  const int n = 48;
+  for (int i = 0; i < n; ++i)
+    mean += boundary.distance(fx.transform.toNormalized(m.apply(tube(double(i) / n, 0.5)))) / n;
+  EXPECT_LT(mean, 2 * fx.meanEdge);
 }
 
 TEST(Segmentation, SameInputAndSeedGiveTheSameLayout) {
