@@ -23,7 +23,7 @@ struct EmbeddingOptions {
   double smoothingStep = 0.5;    ///< lambda
   /// A crossing this close to an end of the crossed edge (fraction of the edge) uses that
   /// vertex instead of a new one (no slivers).
-  double snap = 0.2;
+  double snap = 0.1;
 };
 
 /// The mesh split along the smoothed sides, with its cuts.

@@ -21,6 +21,7 @@ add_executable(geometry_tests
   geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
   geometry/patch_fit_test.cpp
+  geometry/path_embedding_test.cpp
   geometry/path_tracer_test.cpp
   geometry/profile_fit_test.cpp
   geometry/quad_region_test.cpp
