@@ -38,6 +38,7 @@ gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 add_executable(cli_tests
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
+  cli/segment_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
   nlohmann_json::nlohmann_json)
