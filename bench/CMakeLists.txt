@@ -2,3 +2,9 @@
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE rotpatch::geometry rotpatch::examples)
 rotpatch_warnings(bench_fit)
+
+add_executable(bench_segment bench_segment.cpp)
+target_link_libraries(bench_segment PRIVATE rotpatch::geometry rotpatch::examples)
+get_filename_component(ROTPATCH_BENCH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+target_compile_definitions(bench_segment PRIVATE ROTPATCH_SHARED_DIR="${ROTPATCH_BENCH_SHARED_DIR}")
+rotpatch_warnings(bench_segment)
