@@ -12,5 +12,6 @@ void registerExample(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerRun(CLI::App& app);
+void registerSegment(CLI::App& app);
 
 }  // namespace rotpatch::cli

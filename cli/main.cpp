@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   registerFit(app);
   registerInfo(app);
   registerRun(app);
+  registerSegment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

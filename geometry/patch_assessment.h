@@ -19,8 +19,8 @@ struct AssessmentOptions {
   double epsS = 0.0025;  ///< epsilon_s (paper Section 4 default; normalised units, squared)
   PatchFitOptions fit;   ///< delta_b (paper defaults)
   /// The virtual subdivision of a non-quad patch: one round of centre / split-point refinement
-  /// (the final subdivision runs the paper's five).
-  QuadSubdivisionOptions virtualSplit = {1, 0.15, false};
+  /// measured in the LSCM map (the final subdivision runs the paper's five, in the ARAP map).
+  QuadSubdivisionOptions virtualSplit = {1, 0.15, false, false};
   int minFaces = 8;      ///< patches with fewer faces are not fitted (they fail)
   /// The inner sides of an assessed patch are traced paths, zigzag chains of mesh edges that the
   /// final layout smooths (path_embedding.h); delta_b is measured with those sides smoothed in
@@ -36,6 +36,10 @@ struct PatchAssessment {
   bool pass = false;
   bool quad = false;        ///< assessed as a quad (else through a virtual subdivision)
   bool splittable = false;  ///< non-quad: a virtual quad subdivision exists
+  /// Cannot be fitted for want of room (too few faces, a side without a vertex inside it, no
+  /// disjoint spokes): further cuts would not help. Not set for a patch that is only not a disk
+  /// or has fewer than three corners, which later cuts can mend.
+  bool tooSmall = false;
   int subQuads = 0;
   /// Quad: its delta_b; non-quad: the largest delta_b of its sub-quads; +inf when it cannot be
   /// fitted (not a disk, too small, not splittable, fit failed).
@@ -75,11 +79,13 @@ class PatchAssessor {
 };
 
 /// Taubin smoothing (lambda 0.5, mu -0.53: the zigzag goes, the side's own curvature stays) of a
-/// polyline in place, ends fixed: `iterations` pairs of steps.
-void taubinSmooth(std::vector<Vec3>& points, int iterations);
+/// polyline in place, ends fixed: `iterations` pairs of steps. With `normals` (per point, the
+/// surface normal) each step only moves a point across the polyline within the surface.
+void taubinSmooth(std::vector<Vec3>& points, int iterations, const std::vector<Vec3>& normals = {});
 
 /// Smooths the sides k of a region with smooth[k] in place (taubinSmooth of each side's
-/// vertices, corners fixed).
+/// vertices across the side within the surface, with the region's vertex normals; corners
+/// fixed).
 void smoothRegionSides(QuadRegion& region, int iterations, const std::array<bool, 4>& smooth = {true, true, true, true});
 
 /// delta_b of one quad region, or +inf (with `why`) when fitPatch rejects it.

@@ -23,7 +23,7 @@ struct EmbeddingOptions {
   double smoothingStep = 0.5;    ///< lambda
   /// A crossing this close to an end of the crossed edge (fraction of the edge) uses that
   /// vertex instead of a new one (no slivers).
-  double snap = 0.2;
+  double snap = 0.1;
 };
 
 /// The mesh split along the smoothed sides, with its cuts.
@@ -31,6 +31,7 @@ struct EmbeddedLayout {
   TriMesh mesh;
   std::vector<int> edgeCut;          ///< per edge of mesh (path ids, kBoundaryCut, kNoCut)
   std::vector<char> surfaceCorners;  ///< per vertex of mesh
+  std::vector<int> lineOf;           ///< per path id its line (as in the layout)
   int sidesSmoothed = 0;             ///< sides embedded along their smoothed curve
   int sidesKept = 0;                 ///< sides left on their original edges
 };

@@ -79,6 +79,9 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.timeInsertion = since(t);
   t = Clock::now();
   stats.pathsRemoved = removeRedundantPaths(assessor, state);
+  stats.pathsExchanged = exchangeBracketingPaths(pool, assessor, state);
+  if (stats.pathsExchanged > 0) stats.pathsRemoved += removeRedundantPaths(assessor, state);
+  for (int id : state.activePaths()) stats.loops += state.paths()[id].kind == LayoutPath::Kind::kLoop;
   stats.timeSimplification = since(t);
 
   // Quad subdivision, then removal of patch sides.
@@ -100,7 +103,8 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   // Smoothing and embedding; the final patches.
   t = Clock::now();
   EmbeddedLayout embedded = embedPaths(state, o.embedding);
-  LayoutTopology topo = extractPatches(embedded.mesh, embedded.edgeCut, embedded.surfaceCorners, o.topology);
+  LayoutTopology topo =
+      extractPatches(embedded.mesh, embedded.edgeCut, embedded.surfaceCorners, o.topology, embedded.lineOf);
   bool allQuads = topo.patches.size() == state.topology().patches.size();
   for (const auto& p : topo.patches) allQuads = allQuads && p.isQuad;
   if (!allQuads) {
@@ -161,7 +165,8 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   m << layout.patches.size() << " quad patches, largest delta_b " << largest;
   if (layout.converged) m << " <= eps_s " << o.epsS;
   else m << ", " << over << " above eps_s " << o.epsS;
-  m << " (" << report.message << "; " << stats.pathsRemoved << " paths removed, " << stats.patchesSubdivided
+  m << " (" << report.message << "; " << stats.pathsRemoved << " paths removed, " << stats.pathsExchanged
+    << " exchanged, " << stats.patchesSubdivided
     << " patches split into quads, " << stats.sidesRemoved << " sides removed)";
   layout.message = m.str();
   stats.fits = assessor.fitsComputed() + static_cast<int>(layout.patches.size());

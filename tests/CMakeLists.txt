@@ -24,6 +24,7 @@ add_executable(geometry_tests
   geometry/mesh_io_test.cpp
   geometry/patch_assembly_test.cpp
   geometry/patch_fit_test.cpp
+  geometry/path_embedding_test.cpp
   geometry/path_tracer_test.cpp
   geometry/pipeline_test.cpp
   geometry/post_process_test.cpp
@@ -45,6 +46,7 @@ add_executable(cli_tests
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
   cli/run_test.cpp
+  cli/segment_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
   nlohmann_json::nlohmann_json)

@@ -106,8 +106,11 @@ TEST(Segmentation, ExactRotationalPatchGivesOnePatch) {
   }
 }
 
-// Free-form surfaces: pure quad layouts with every patch within eps_s.
+// Free-form surfaces: pure quad layouts with every patch within eps_s. At the default eps_s
+// (an RMS of 5% of the model size) these gentle surfaces are nearly one patch; a tenth of it
+// makes the layout work.
 TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
+  const double eps = 2.5e-4;
   struct Case {
     const char* name;
     examples::SurfaceFn f;
@@ -120,20 +123,59 @@ TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
     g.seed = 3;
     auto m = examples::randomRigidMotion(11);
     SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(c.f(u, v)); }, g);
-    auto layout = segment(fx.mesh, testOptions());
+    auto layout = segment(fx.mesh, testOptions(eps));
     ASSERT_TRUE(layout.isOk()) << layout.status().message();
     expectValidLayout(*layout);
+    EXPECT_GE(layout->patches.size(), 2u) << layout->message;
     EXPECT_TRUE(layout->converged) << layout->message;
-    for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, 0.0025) << "patch " << p.id;
+    for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, eps) << "patch " << p.id;
   }
 }
 
-// A cylinder-topology tower: a valid quad layout, which needs border-to-border paths between
-// the two boundary loops and, where the rings fail, loops around.
+// A C1 assembly of three rotational patches (paper Section 4.2) at an eps_s small enough that no
+// two of its arcs fit one patch (two neighbouring arcs give delta_b ~ 1e-3): at most four patches,
+// and every true seam runs along a layout boundary. The seam's distance to the nearest layout
+// boundary is within two mean edge lengths on average along the seam and within four at its
+// worst point (the smoothed paths wander by about an edge; over eight samplings with rigid
+// motions the average stayed below 1.9 edges and the worst point below 3.6).
+TEST(Segmentation, C1AssemblyGivesItsArcs) {
+  const examples::C1Sweep sweep = examples::c1CanopyStrong();
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(seed);
+    auto m = examples::randomRigidMotion(seed);
+    PolygonSoup soup = sweep.sample(1300, seed);
+    examples::applyMotion(soup, m);
+    auto in = makeInputSurface(std::move(soup), "c1");
+    ASSERT_TRUE(in.isOk());
+    const double h = testing::meanEdgeLength(in->mesh);
+    auto layout = segment(in->mesh, testOptions(1e-5));
+    ASSERT_TRUE(layout.isOk()) << layout.status().message();
+    expectValidLayout(*layout);
+    EXPECT_LE(layout->patches.size(), 4u) << layout->message;
+    EXPECT_GE(layout->patches.size(), 3u) << layout->message;
+    EXPECT_TRUE(layout->converged) << layout->message;
+    LayoutBoundary boundary(*layout);
+    int s = 0;
+    for (const auto& seam : sweep.seams(32)) {
+      SCOPED_TRACE("seam " + std::to_string(s++));
+      double worst = 0, mean = 0;
+      for (const Vec3& q : seam) {
+        const double d = boundary.distance(in->transform.toNormalized(m.apply(q)));
+        worst = std::max(worst, d);
+        mean += d / seam.size();
+      }
+      EXPECT_LT(mean, 2 * h);
+      EXPECT_LT(worst, 4 * h);
+    }
+  }
+}
+
+// A cylinder-topology tower (cells about square): a valid quad layout, which needs
+// border-to-border paths between its two boundary loops (a band cut once is not a disk).
 TEST(Segmentation, TowerGivesAQuadLayout) {
   examples::GridOptions g;
   g.nu = 48;
-  g.nv = 16;
+  g.nv = 36;
   g.periodicU = true;
   g.seed = 5;
   SegFixture fx = testing::makeFixture(examples::twistedTower(), g);
@@ -142,6 +184,33 @@ TEST(Segmentation, TowerGivesAQuadLayout) {
   expectValidLayout(*layout);
   EXPECT_GE(layout->patches.size(), 2u);
   EXPECT_TRUE(layout->converged) << layout->message;
+}
+
+// A bent tube (cylinder topology): two torus pieces meeting along a meridian circle. The circle is
+// found by a loop of the path graph; with two cuts along the tube it gives a quad layout in which
+// the crease runs along a layout boundary.
+TEST(Segmentation, BentTubeIsCutByALoopAtItsCrease) {
+  examples::GridOptions g;
+  g.nu = 30;
+  g.nv = 40;
+  g.periodicU = true;
+  g.seed = 2;
+  auto m = examples::randomRigidMotion(4);
+  const examples::SurfaceFn tube = examples::bentTube();
+  SegFixture fx = testing::makeFixture([&](double u, double v) { return m.apply(tube(u, v)); }, g);
+  SegmentStats stats;
+  auto layout = segment(fx.mesh, testOptions(1e-4), &stats);
+  ASSERT_TRUE(layout.isOk()) << layout.status().message();
+  expectValidLayout(*layout);
+  EXPECT_TRUE(layout->converged) << layout->message;
+  EXPECT_GE(stats.loops, 1) << layout->message;
+  EXPECT_GE(layout->patches.size(), 4u);
+  LayoutBoundary boundary(*layout);
+  double mean = 0;
+  const int n = 48;
+  for (int i = 0; i < n; ++i)
+    mean += boundary.distance(fx.transform.toNormalized(m.apply(tube(double(i) / n, 0.5)))) / n;
+  EXPECT_LT(mean, 2 * fx.meanEdge);
 }
 
 TEST(Segmentation, SameInputAndSeedGiveTheSameLayout) {
