@@ -1,1 +1,15 @@
 # rotpatch::exporters — STEP, DXF, schedules, pictures.
+# OpenCASCADE and libnest2d are private to this module.
+find_package(Libnest2D REQUIRED)
+
+add_library(rotpatch_exporters
+  dxf_writer.cpp
+  flat_pattern.cpp
+  nesting.cpp
+)
+add_library(rotpatch::exporters ALIAS rotpatch_exporters)
+target_include_directories(rotpatch_exporters PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rotpatch_exporters
+  PUBLIC rotpatch::geometry
+  PRIVATE rotpatch::occt Libnest2D::libnest2d nlohmann_json::nlohmann_json)
+rotpatch_warnings(rotpatch_exporters)

@@ -22,6 +22,20 @@ target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::exampl
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
+find_program(ROTPATCH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_executable(exporters_tests
+  exporters/dxf_writer_test.cpp
+  exporters/flat_pattern_test.cpp
+  exporters/nesting_test.cpp
+)
+target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::examples
+  rotpatch_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(exporters_tests PRIVATE
+  ROTPATCH_SYSTEM_PYTHON="${ROTPATCH_SYSTEM_PYTHON}"
+  ROTPATCH_DXF_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/exporters/dxf_check.py")
+rotpatch_warnings(exporters_tests)
+gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(cli_tests
   cli/input_rejection_test.cpp
 )

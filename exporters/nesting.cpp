@@ -1,0 +1,318 @@
+#include "exporters/nesting.h"
+
+#include <algorithm>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <libnest2d/libnest2d.hpp>
+#include <numeric>
+
+namespace rotpatch {
+
+namespace {
+
+namespace ln = libnest2d;
+using Placer = ln::NfpPlacer;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Andrew's monotone chain; counter-clockwise, no repeated end point.
+std::vector<Vec2> convexHull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Vec2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// One shape prepared for libnest2d: its convex hull about the hull's centroid, in integer
+/// units, clockwise and closed (what the clipper backend expects).
+struct Prepared {
+  Vec2 centre = Vec2::Zero();  ///< mm, subtracted from the outline
+  ln::PolygonImpl polygon;
+  double area = 0.0;        ///< of the outline, mm^2
+  double hullArea = 0.0;    ///< of the hull, mm^2
+  bool fits = false;        ///< fits the usable sheet in some allowed rotation
+  /// The first allowed rotation in which it fits (radians). libnest2d places the first part
+  /// of a sheet in its initial rotation without trying the others.
+  double initialRotation = 0.0;
+};
+
+struct Slot {
+  int shape;
+  int instance;
+};
+
+class Nester {
+ public:
+  Nester(const std::vector<NestShape>& shapes, const NestingOptions& o) : shapes_(shapes), o_(o) {
+    const double s = o.unitsPerMm;
+    inflation_ = static_cast<ln::Coord>(std::ceil(0.5 * o.spacing * s));
+    const double binW = o.sheetWidth - 2.0 * o.margin + 2.0 * inflation_ / s;
+    const double binH = o.sheetHeight - 2.0 * o.margin + 2.0 * inflation_ / s;
+    bin_ = ln::Box(static_cast<ln::Coord>(std::floor(binW * s)),
+                   static_cast<ln::Coord>(std::floor(binH * s)));
+    binArea_ = static_cast<double>(bin_.width()) * static_cast<double>(bin_.height());
+    config_.rotations.clear();
+    for (double d : o.rotationsDeg) config_.rotations.emplace_back(d * kPi / 180.0);
+    config_.alignment = ln::NfpPlacer::Config::Alignment::BOTTOM_LEFT;
+    config_.starting_point = ln::NfpPlacer::Config::Alignment::BOTTOM_LEFT;
+    config_.accuracy = static_cast<float>(o.accuracy);
+    config_.parallel = false;
+    prepare();
+  }
+
+  NestingResult run() {
+    NestingResult r;
+    r.sheetArea = o_.sheetWidth * o_.sheetHeight;
+    std::vector<Slot> pool;
+    for (size_t si = 0; si < shapes_.size(); ++si) {
+      const int n = static_cast<int>(shapes_[si].instanceIds.size());
+      if (!prep_[si].fits) {
+        for (int k = 0; k < n; ++k) r.unplaced.push_back({static_cast<int>(si), k});
+        continue;
+      }
+      int next = repeatSheets(static_cast<int>(si), n, r);
+      for (int k = next; k < n; ++k) pool.push_back({static_cast<int>(si), k});
+    }
+    std::stable_sort(pool.begin(), pool.end(), [&](const Slot& a, const Slot& b) {
+      return prep_[a.shape].hullArea > prep_[b.shape].hullArea;
+    });
+    mixedSheets(pool, r);
+    std::sort(r.placements.begin(), r.placements.end(),
+              [](const NestPlacement& a, const NestPlacement& b) {
+                return std::tie(a.sheet, a.shape, a.instance) <
+                       std::tie(b.sheet, b.shape, b.instance);
+              });
+    r.sheetPartArea.assign(r.numSheets, 0.0);
+    for (const auto& p : r.placements) r.sheetPartArea[p.sheet] += prep_[p.shape].area;
+    return r;
+  }
+
+ private:
+  void prepare() {
+    const double s = o_.unitsPerMm;
+    const double usableW = o_.sheetWidth - 2.0 * o_.margin;
+    const double usableH = o_.sheetHeight - 2.0 * o_.margin;
+    for (const NestShape& shape : shapes_) {
+      Prepared p;
+      p.area = std::abs(polygonArea(shape.outline));
+      std::vector<Vec2> hull = convexHull(shape.outline);
+      p.hullArea = std::abs(polygonArea(hull));
+      Vec2 c = Vec2::Zero();
+      for (const Vec2& q : hull) c += q;
+      c /= static_cast<double>(hull.size());
+      p.centre = c;
+      // Clockwise, closed.
+      auto& contour = p.polygon.Contour;
+      for (auto it = hull.rbegin(); it != hull.rend(); ++it) {
+        Vec2 q = (*it - c) * s;
+        contour.push_back({static_cast<ln::Coord>(std::llround(q.x())),
+                           static_cast<ln::Coord>(std::llround(q.y()))});
+      }
+      contour.push_back(contour.front());
+      for (double d : o_.rotationsDeg) {
+        const double a = d * kPi / 180.0, ca = std::cos(a), sa = std::sin(a);
+        Eigen::AlignedBox2d box;
+        for (const Vec2& q : hull) box.extend(Vec2(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y()));
+        const Vec2 size = box.sizes();
+        if (!p.fits && size.x() <= usableW && size.y() <= usableH) {
+          p.fits = true;
+          p.initialRotation = a;
+        }
+      }
+      prep_.push_back(std::move(p));
+    }
+  }
+
+  double inflatedArea(int shape) const {
+    // Area of the hull grown by the inflation: area + perimeter * d + pi d^2 (upper bound).
+    const auto& c = prep_[shape].polygon.Contour;
+    double perimeter = 0.0;
+    for (size_t i = 0; i + 1 < c.size(); ++i)
+      perimeter += std::hypot(static_cast<double>(c[i + 1].X - c[i].X),
+                              static_cast<double>(c[i + 1].Y - c[i].Y));
+    const double d = static_cast<double>(inflation_);
+    const double s = o_.unitsPerMm;
+    return prep_[shape].hullArea * s * s + perimeter * d + kPi * d * d;
+  }
+
+  ln::Item makeItem(int shape) const {
+    ln::Item item(prep_[shape].polygon);
+    if (prep_[shape].initialRotation != 0.0) item.rotation(prep_[shape].initialRotation);
+    if (inflation_ > 0) item.inflate(inflation_);
+    return item;
+  }
+
+  NestPlacement placementOf(const ln::Item& item, int shape, int instance, int sheet) const {
+    const double s = o_.unitsPerMm;
+    NestPlacement p;
+    p.shape = shape;
+    p.instance = instance;
+    p.sheet = sheet;
+    p.rotation = static_cast<double>(item.rotation());
+    const double ca = std::cos(p.rotation), sa = std::sin(p.rotation);
+    const Vec2 c = prep_[shape].centre;
+    const Vec2 rc(ca * c.x() - sa * c.y(), sa * c.x() + ca * c.y());
+    // Bin coordinates are centred on the origin; the usable area starts at the margin less the
+    // inflation.
+    const Vec2 binToSheet(0.5 * o_.sheetWidth, 0.5 * o_.sheetHeight);
+    const auto t = item.translation();
+    p.translation = Vec2(static_cast<double>(t.X), static_cast<double>(t.Y)) / s + binToSheet - rc;
+    return p;
+  }
+
+  /// Packs copies of one shape onto a fresh sheet; when the sheet is full, repeats it as often
+  /// as whole sheets are filled. Returns the index of the first instance left for the pool.
+  int repeatSheets(int shape, int n, NestingResult& r) {
+    const int capUB = static_cast<int>(std::floor(binArea_ / inflatedArea(shape) * 1.0001));
+    if (n < 2 || n <= capUB / 2) return 0;  // less than half a sheet: the pool mixes it
+    const int tries = std::min(n, std::max(capUB, 1));
+    std::vector<ln::Item> items;
+    items.reserve(tries);
+    for (int k = 0; k < tries; ++k) items.push_back(makeItem(shape));
+    std::vector<int> placed;
+    {
+      Placer placer(bin_);
+      placer.configure(config_);
+      for (int k = 0; k < tries; ++k) {
+        if (placer.pack(items[k])) placed.push_back(k);
+        else break;  // congruent copies: the next one does not fit either
+      }
+      placer.clearItems();  // applies the final alignment to the items
+    }
+    const int c = static_cast<int>(placed.size());
+    if (c == 0) return 0;
+    if (c == n && c < capUB) return 0;  // the whole class on a sheet that is not full: mix it
+    const int full = n / c;
+    int instance = 0;
+    for (int f = 0; f < full; ++f) {
+      const int sheet = r.numSheets++;
+      for (int k : placed) r.placements.push_back(placementOf(items[k], shape, instance++, sheet));
+    }
+    return instance;
+  }
+
+  void mixedSheets(std::vector<Slot> pool, NestingResult& r) {
+    constexpr int kMaxFailuresPerSheet = 24;
+    while (!pool.empty()) {
+      std::vector<ln::Item> items;
+      items.reserve(pool.size());
+      for (const Slot& sl : pool) items.push_back(makeItem(sl.shape));
+      std::vector<char> placed(pool.size(), 0), failedShape(shapes_.size(), 0);
+      int failures = 0, count = 0;
+      double filled = 0.0;
+      {
+        Placer placer(bin_);
+        placer.configure(config_);
+        for (size_t k = 0; k < pool.size() && failures < kMaxFailuresPerSheet; ++k) {
+          const int shape = pool[k].shape;
+          if (failedShape[shape]) continue;
+          const double a = inflatedArea(shape);
+          if (filled + a > binArea_ * 1.0001 + 1.0) continue;
+          if (placer.pack(items[k])) {
+            placed[k] = 1;
+            filled += a;
+            ++count;
+          } else {
+            failedShape[shape] = 1;
+            ++failures;
+          }
+        }
+        placer.clearItems();
+      }
+      std::vector<Slot> rest;
+      if (count == 0) {
+        // Fits by its bounding box but the placer found no position: report it, go on.
+        r.unplaced.push_back({pool.front().shape, pool.front().instance});
+        rest.assign(pool.begin() + 1, pool.end());
+      } else {
+        const int sheet = r.numSheets++;
+        for (size_t k = 0; k < pool.size(); ++k) {
+          if (placed[k])
+            r.placements.push_back(placementOf(items[k], pool[k].shape, pool[k].instance, sheet));
+          else
+            rest.push_back(pool[k]);
+        }
+      }
+      pool.swap(rest);
+    }
+  }
+
+  const std::vector<NestShape>& shapes_;
+  const NestingOptions& o_;
+  std::vector<Prepared> prep_;
+  ln::Box bin_;
+  double binArea_ = 0.0;  ///< integer units^2
+  ln::Coord inflation_ = 0;
+  ln::NfpPlacer::Config config_;
+};
+
+}  // namespace
+
+Vec2 NestPlacement::apply(const Vec2& p) const {
+  const double c = std::cos(rotation), s = std::sin(rotation);
+  return Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + translation;
+}
+
+double NestingResult::yield() const {
+  if (numSheets == 0 || sheetArea <= 0.0) return 0.0;
+  double a = 0.0;
+  for (double x : sheetPartArea) a += x;
+  return a / (sheetArea * numSheets);
+}
+
+double polygonArea(const std::vector<Vec2>& polygon) {
+  double a = 0.0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Vec2& p = polygon[i];
+    const Vec2& q = polygon[(i + 1) % n];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+Result<NestingResult> nestParts(const std::vector<NestShape>& shapes,
+                                const NestingOptions& options) {
+  auto finite = [](double x) { return std::isfinite(x); };
+  if (!finite(options.sheetWidth) || !finite(options.sheetHeight) || options.sheetWidth <= 0 ||
+      options.sheetHeight <= 0)
+    return Status::invalidInput("--sheet: width and height must be positive millimetres");
+  if (!finite(options.spacing) || options.spacing < 0)
+    return Status::invalidInput("--spacing: must be a non-negative number of millimetres");
+  if (!finite(options.margin) || options.margin < 0 ||
+      2.0 * options.margin >= std::min(options.sheetWidth, options.sheetHeight))
+    return Status::invalidInput("nesting: the sheet margin leaves no usable area");
+  if (options.rotationsDeg.empty())
+    return Status::invalidInput("nesting: no rotation allowed");
+  if (!(options.unitsPerMm > 0) ||
+      std::max(options.sheetWidth, options.sheetHeight) * options.unitsPerMm > 1e12)
+    return Status::invalidInput("--sheet: too large");
+  for (const NestShape& s : shapes) {
+    if (s.outline.size() < 3)
+      return Status::invalidInput("nesting: class " + s.classId + " has fewer than 3 points");
+    for (const Vec2& p : s.outline)
+      if (!p.allFinite())
+        return Status::invalidInput("nesting: class " + s.classId + " has a non-finite point");
+    if (std::abs(polygonArea(s.outline)) <= 0.0)
+      return Status::invalidInput("nesting: class " + s.classId + " has no area");
+  }
+  Nester nester(shapes, options);
+  return nester.run();
+}
+
+}  // namespace rotpatch
