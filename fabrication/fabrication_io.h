@@ -1,0 +1,23 @@
+#pragma once
+// Writing and reading FABDIR: parts.json, schedule.csv, frame.obj (issue 5, item 6) and
+// model.json (everything else of the FabricationModel, for the exporters).
+
+#include <string>
+
+#include "fabrication/structure.h"
+#include "geometry/status.h"
+
+namespace rotpatch::fabrication {
+
+/// Writes FABDIR/parts.json, FABDIR/schedule.csv, FABDIR/frame.obj and FABDIR/model.json
+/// (creating the directory), each atomically. On failure nothing half-written remains.
+Status writeFabrication(const std::string& dir, const FabricationModel& model);
+
+/// Reads back what writeFabrication wrote (parts.json and model.json) into a model equal to the
+/// one written (up to the 17 significant digits of the files). Errors name the file.
+Result<FabricationModel> loadFabrication(const std::string& dir);
+
+/// The schedule (one CSV row per class: kind, class, count, key dimensions in mm).
+std::string scheduleCsv(const FabricationModel& model);
+
+}  // namespace rotpatch::fabrication
