@@ -6,10 +6,11 @@ add_library(rotpatch_exporters
   dxf_writer.cpp
   flat_pattern.cpp
   nesting.cpp
+  step_writer.cpp
 )
 add_library(rotpatch::exporters ALIAS rotpatch_exporters)
 target_include_directories(rotpatch_exporters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotpatch_exporters
-  PUBLIC rotpatch::geometry
+  PUBLIC rotpatch::fabrication rotpatch::geometry
   PRIVATE rotpatch::occt Libnest2D::libnest2d nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch_exporters)

@@ -27,9 +27,10 @@ add_executable(exporters_tests
   exporters/dxf_writer_test.cpp
   exporters/flat_pattern_test.cpp
   exporters/nesting_test.cpp
+  exporters/step_writer_test.cpp
 )
 target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::examples
-  rotpatch_test_support nlohmann_json::nlohmann_json)
+  rotpatch::occt rotpatch_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(exporters_tests PRIVATE
   ROTPATCH_SYSTEM_PYTHON="${ROTPATCH_SYSTEM_PYTHON}"
   ROTPATCH_DXF_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/exporters/dxf_check.py")

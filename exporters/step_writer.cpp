@@ -1,0 +1,558 @@
+#include "exporters/step_writer.h"
+
+#include "geometry/rotational_patch.h"
+
+#include <APIHeaderSection_MakeHeader.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepOffsetAPI_MakeThickSolid.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRep_Builder.hxx>
+#include <GeomAPI_PointsToBSplineSurface.hxx>
+#include <Geom_BSplineCurve.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_SurfaceOfRevolution.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <Quantity_Color.hxx>
+#include <STEPCAFControl_Controller.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <STEPControl_Writer.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <Standard_Failure.hxx>
+#include <StepData_StepModel.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array1OfPnt.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <TDF_Label.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_ColorTool.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <gp_Ax2.hxx>
+#include <gp_Pln.hxx>
+#include <gp_Quaternion.hxx>
+#include <gp_Trsf.hxx>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <atomic>
+#include <mutex>
+#include <thread>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace rotpatch {
+
+namespace {
+
+using fabrication::PanelSurfaceType;
+
+/// A failure while building a shape (turned into a Status at the module edge).
+struct ShapeError {
+  std::string message;
+};
+
+gp_Pnt pnt(const Vec3& p) { return gp_Pnt(p.x(), p.y(), p.z()); }
+gp_Dir dir(const Vec3& d) { return gp_Dir(d.x(), d.y(), d.z()); }
+gp_Vec vec(const Vec3& d) { return gp_Vec(d.x(), d.y(), d.z()); }
+
+constexpr double kTol = 1e-6;  ///< modelling tolerance, mm
+
+/// Once per process: the STEP controller, and OpenCASCADE's printers off stdout.
+void initOcct() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    STEPCAFControl_Controller::Init();
+    const Handle(Message_Messenger)& m = Message::DefaultMessenger();
+    m->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  });
+}
+
+/// The uniform cubic B-spline of geometry/bspline.h (unclamped knots, parameter in [0, 1]) as
+/// an OpenCASCADE curve, cut to [v0, v1] (which clamps it).
+Handle(Geom_BSplineCurve) profileCurve(const MatX3& ctrl, double v0, double v1) {
+  const int m = static_cast<int>(ctrl.rows());
+  if (m < 4) throw ShapeError{"a rotational panel's profile has fewer than 4 control points"};
+  TColgp_Array1OfPnt poles(1, m);
+  for (int i = 0; i < m; ++i) poles.SetValue(i + 1, gp_Pnt(ctrl(i, 0), ctrl(i, 1), ctrl(i, 2)));
+  TColStd_Array1OfReal knots(1, m + 4);
+  TColStd_Array1OfInteger mults(1, m + 4);
+  for (int i = 0; i < m + 4; ++i) {
+    knots.SetValue(i + 1, static_cast<double>(i - 3) / (m - 3));
+    mults.SetValue(i + 1, 1);
+  }
+  Handle(Geom_BSplineCurve) c = new Geom_BSplineCurve(poles, knots, mults, 3);
+  c->Segment(v0, v1);
+  return c;
+}
+
+/// Orients a face so that its normal at the middle of its parameter range points to `front`.
+TopoDS_Face orientTo(TopoDS_Face face, const Handle(Geom_Surface)& s, double u0, double u1,
+                     double v0, double v1, const Vec3& front) {
+  gp_Pnt p;
+  gp_Vec du, dv;
+  s->D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), p, du, dv);
+  const gp_Vec n = du.Crossed(dv);
+  if (n.Dot(vec(front)) < 0) face.Reverse();
+  return face;
+}
+
+TopoDS_Face makeFace(const Handle(Geom_Surface)& s, double u0, double u1, double v0, double v1,
+                     const Vec3& front) {
+  BRepBuilderAPI_MakeFace mk(s, u0, u1, v0, v1, kTol);
+  if (!mk.IsDone()) throw ShapeError{"cannot build the panel face"};
+  return orientTo(mk.Face(), s, u0, u1, v0, v1, front);
+}
+
+/// Shrinks [a0, a1] at both ends by the parameter lengths that correspond to `d` mm at the
+/// given speeds (mm per parameter unit).
+void shrink(double& a0, double& a1, double d, double speed0, double speed1) {
+  if (d <= 0) return;
+  const double s0 = speed0 > 0 ? d / speed0 : 0.0, s1 = speed1 > 0 ? d / speed1 : 0.0;
+  if (s0 + s1 >= a1 - a0) throw ShapeError{"the joint width is larger than the panel"};
+  a0 += s0;
+  a1 -= s1;
+}
+
+TopoDS_Shape panelShape(const StepPrototype& p, const StepOptions& o) {
+  const fabrication::PanelSurface& s = p.panel;
+  TopoDS_Face face;
+  switch (s.type) {
+    case PanelSurfaceType::kRotational: {
+      if (s.cornerUV.size() != 4) throw ShapeError{"a rotational panel needs 4 corner parameters"};
+      double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+      for (const Vec2& uv : s.cornerUV) {
+        umin = std::min(umin, uv.x());
+        umax = std::max(umax, uv.x());
+        vmin = std::min(vmin, uv.y());
+        vmax = std::max(vmax, uv.y());
+      }
+      RotationalPatch patch;
+      patch.axisPoint = s.axisPoint;
+      patch.axisDir = s.axisDir.normalized();
+      patch.profile = CubicBSpline(s.profileControlPoints);
+      patch.angle0 = s.angle0;
+      patch.angle1 = s.angle1;
+      if (p.panelInsetMm > 0) {
+        const double um = 0.5 * (umin + umax), vm = 0.5 * (vmin + vmax);
+        const double su = patch.du(um, vm).norm();
+        shrink(umin, umax, p.panelInsetMm, su, su);
+        shrink(vmin, vmax, p.panelInsetMm, patch.dv(um, vmin).norm(), patch.dv(um, vmax).norm());
+      }
+      Handle(Geom_BSplineCurve) c = profileCurve(s.profileControlPoints, vmin, vmax);
+      Handle(Geom_SurfaceOfRevolution) rev =
+          new Geom_SurfaceOfRevolution(c, gp_Ax1(pnt(s.axisPoint), dir(patch.axisDir)));
+      double t0 = patch.angle(umin), t1 = patch.angle(umax);
+      if (t0 > t1) std::swap(t0, t1);
+      face = makeFace(rev, t0, t1, vmin, vmax, p.panelFront);
+      break;
+    }
+    case PanelSurfaceType::kBilinear: {
+      if (s.corners.size() != 4) throw ShapeError{"a bilinear panel needs 4 corners"};
+      TColgp_Array2OfPnt poles(1, 2, 1, 2);
+      poles.SetValue(1, 1, pnt(s.corners[0]));
+      poles.SetValue(2, 1, pnt(s.corners[1]));
+      poles.SetValue(2, 2, pnt(s.corners[2]));
+      poles.SetValue(1, 2, pnt(s.corners[3]));
+      TColStd_Array1OfReal knots(1, 2);
+      knots.SetValue(1, 0.0);
+      knots.SetValue(2, 1.0);
+      TColStd_Array1OfInteger mults(1, 2);
+      mults.SetValue(1, 2);
+      mults.SetValue(2, 2);
+      Handle(Geom_BSplineSurface) b = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 1, 1);
+      face = makeFace(b, 0, 1, 0, 1, p.panelFront);
+      break;
+    }
+    case PanelSurfaceType::kGrid: {
+      const int n = s.gridSize;
+      if (n < 2 || static_cast<int>(s.grid.size()) != n * n)
+        throw ShapeError{"a grid panel needs gridSize^2 points"};
+      TColgp_Array2OfPnt pts(1, n, 1, n);
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) pts.SetValue(i + 1, j + 1, pnt(s.grid[j * n + i]));
+      GeomAPI_PointsToBSplineSurface fit;
+      fit.Interpolate(pts);
+      if (!fit.IsDone()) throw ShapeError{"cannot interpolate the grid panel"};
+      Handle(Geom_BSplineSurface) b = fit.Surface();
+      double u0, u1, v0, v1;
+      b->Bounds(u0, u1, v0, v1);
+      if (p.panelInsetMm > 0) {
+        auto speed = [&](double u, double v, bool alongU) {
+          gp_Pnt q;
+          gp_Vec du, dv;
+          b->D1(u, v, q, du, dv);
+          return alongU ? du.Magnitude() : dv.Magnitude();
+        };
+        const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
+        const double a0 = speed(u0, vm, true), a1 = speed(u1, vm, true);
+        const double b0 = speed(um, v0, false), b1 = speed(um, v1, false);
+        shrink(u0, u1, p.panelInsetMm, a0, a1);
+        shrink(v0, v1, p.panelInsetMm, b0, b1);
+      }
+      face = makeFace(b, u0, u1, v0, v1, p.panelFront);
+      break;
+    }
+    case PanelSurfaceType::kPlanar: {
+      const size_t n = s.corners.size();
+      if (n < 3) throw ShapeError{"a planar panel needs 3 or more corners"};
+      Vec3 c = Vec3::Zero();
+      for (const Vec3& q : s.corners) c += q;
+      c /= static_cast<double>(n);
+      Mat3 C = Mat3::Zero();
+      for (const Vec3& q : s.corners) C += (q - c) * (q - c).transpose();
+      Eigen::SelfAdjointEigenSolver<Mat3> es(C);
+      Vec3 normal = es.eigenvectors().col(0);
+      if (normal.dot(p.panelFront) < 0) normal = -normal;
+      BRepBuilderAPI_MakePolygon poly;
+      for (const Vec3& q : s.corners) poly.Add(pnt(q - (q - c).dot(normal) * normal));
+      poly.Close();
+      if (!poly.IsDone()) throw ShapeError{"cannot build the planar panel's outline"};
+      BRepBuilderAPI_MakeFace mk(gp_Pln(pnt(c), dir(normal)), poly.Wire(), true);
+      if (!mk.IsDone()) throw ShapeError{"cannot build the planar panel face"};
+      face = mk.Face();
+      break;
+    }
+  }
+  if (o.panelThicknessMm <= 0) return face;
+  BRepOffsetAPI_MakeThickSolid thick;
+  thick.MakeThickSolidBySimple(face, -o.panelThicknessMm);
+  if (!thick.IsDone()) throw ShapeError{"cannot thicken the panel"};
+  return thick.Shape();
+}
+
+/// A big box on the far side of the plane through `point` with normal `n`.
+TopoDS_Shape halfSpaceBox(const Vec3& point, const Vec3& n, double size) {
+  const Vec3 u = n.unitOrthogonal(), v = n.cross(u);
+  const Vec3 corner = point - size * u - size * v;
+  gp_Ax2 ax(pnt(corner), dir(n), dir(u));
+  return BRepPrimAPI_MakeBox(ax, 2 * size, 2 * size, size).Shape();
+}
+
+TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
+  const Vec3 a = p.beamEnds[0], b = p.beamEnds[1];
+  const double L = (b - a).norm();
+  if (!(L > kTol)) throw ShapeError{"a member of zero length"};
+  const Vec3 x = (b - a) / L;
+  Vec3 z = p.beamFrame.col(2) - p.beamFrame.col(2).dot(x) * x;
+  if (z.norm() < 1e-9) z = x.unitOrthogonal();
+  z.normalize();
+  const Vec3 y = z.cross(x);
+  const BeamSection& sec = o.beamSection;
+  const double size = sec.size();
+  const double E = std::max(L, 4.0 * size);
+  const Vec3 start = a - E * x;
+  const double length = L + 2 * E;
+  TopoDS_Shape body;
+  if (sec.shape == BeamSection::Shape::kCircular) {
+    body = BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(start), dir(x), dir(y)), 0.5 * sec.diameterMm, length)
+               .Shape();
+  } else {
+    const double hw = 0.5 * sec.widthMm, hh = 0.5 * sec.heightMm;
+    BRepBuilderAPI_MakePolygon poly(pnt(start - hw * y - hh * z), pnt(start + hw * y - hh * z),
+                                    pnt(start + hw * y + hh * z), pnt(start - hw * y + hh * z), true);
+    BRepBuilderAPI_MakeFace f(poly.Wire(), true);
+    if (!f.IsDone()) throw ShapeError{"cannot build the member's section"};
+    body = BRepPrimAPI_MakePrism(f.Face(), vec(length * x)).Shape();
+  }
+  const double big = 2.0 * (length + size);
+  for (const auto& cut : p.beamCuts) {
+    Vec3 n = cut.normal;
+    if (!(n.norm() > 0.5)) throw ShapeError{"an end cut without a normal"};
+    n.normalize();
+    BRepAlgoAPI_Cut c(body, halfSpaceBox(cut.point, n, big));
+    if (!c.IsDone() || c.HasErrors()) throw ShapeError{"cannot cut the member's end"};
+    body = c.Shape();
+  }
+  // The cut result is a compound holding one solid.
+  TopExp_Explorer ex(body, TopAbs_SOLID);
+  if (!ex.More()) throw ShapeError{"the end cuts leave nothing of the member"};
+  TopoDS_Shape solid = ex.Current();
+  ex.Next();
+  if (ex.More()) throw ShapeError{"the end cuts split the member"};
+  return solid;
+}
+
+TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
+  const BeamSection& sec = o.beamSection;
+  const double size = sec.size();
+  const double R = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * size + 10.0;
+  const double stub = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * R;
+  Vec3 n = p.nodeNormal.normalized();
+  if (!n.allFinite()) throw ShapeError{"a node without a normal"};
+  // A spherical hub (its intersections with radial stubs are circles: fast, exact booleans).
+  TopoDS_Shape hub =
+      BRepPrimAPI_MakeSphere(gp_Ax2(pnt(p.nodePosition), dir(n), dir(n.unitOrthogonal())), R).Shape();
+  if (p.nodeDirections.empty()) return hub;
+  const double stubRadius = 0.25 * (sec.shape == BeamSection::Shape::kCircular
+                                        ? sec.diameterMm
+                                        : std::min(sec.widthMm, sec.heightMm)) +
+                            0.25 * std::min(size, R);
+  TopTools_ListOfShape args, tools;
+  args.Append(hub);
+  for (const Vec3& d : p.nodeDirections) {
+    if (!(d.norm() > 0.5)) throw ShapeError{"a node member without a direction"};
+    const Vec3 u = d.normalized();
+    // From inside the hub (half its radius) to `stub` beyond its surface.
+    tools.Append(BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(p.nodePosition + 0.5 * R * u), dir(u),
+                                                 dir(u.unitOrthogonal())),
+                                          stubRadius, 0.5 * R + stub)
+                     .Shape());
+  }
+  BRepAlgoAPI_Fuse fuse;
+  fuse.SetArguments(args);
+  fuse.SetTools(tools);
+  fuse.Build();
+  if (!fuse.IsDone() || fuse.HasErrors()) throw ShapeError{"cannot fuse the node's stubs"};
+  ShapeUpgrade_UnifySameDomain unify(fuse.Shape(), true, true, false);
+  unify.Build();
+  TopExp_Explorer ex(unify.Shape(), TopAbs_SOLID);
+  if (!ex.More()) throw ShapeError{"the node has no solid"};
+  return ex.Current();
+}
+
+TopoDS_Shape buildShape(const StepPrototype& p, const StepOptions& o) {
+  TopoDS_Shape s;
+  switch (p.kind) {
+    case StepShapeKind::kPanel:
+      s = panelShape(p, o);
+      break;
+    case StepShapeKind::kBeam:
+      s = beamShape(p, o);
+      break;
+    case StepShapeKind::kNode:
+      s = nodeShape(p, o);
+      break;
+  }
+  if (s.IsNull()) throw ShapeError{"empty shape"};
+  if (o.checkShapes && !BRepCheck_Analyzer(s).IsValid())
+    throw ShapeError{"the shape fails BRepCheck"};
+  return s;
+}
+
+gp_Trsf toTrsf(const fabrication::Placement& pl) {
+  // Nearest rotation (the placement may carry round-off), then the translation.
+  Eigen::JacobiSVD<Mat3> svd(pl.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 R = svd.matrixU() * svd.matrixV().transpose();
+  gp_Mat m(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+  gp_Trsf t;
+  t.SetRotation(gp_Quaternion(m));
+  t.SetTranslationPart(vec(pl.t));
+  return t;
+}
+
+Quantity_Color colour(const std::array<double, 3>& c) {
+  auto cl = [](double x) { return std::clamp(x, 0.0, 1.0); };
+  return Quantity_Color(cl(c[0]), cl(c[1]), cl(c[2]), Quantity_TOC_sRGB);
+}
+
+Handle(TDocStd_Document) newDocument() {
+  Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
+  Handle(TDocStd_Document) doc;
+  app->NewDocument(TCollection_ExtendedString("MDTV-XCAF"), doc);
+  return doc;
+}
+
+/// Builds every prototype's shape, on several threads (shapes are independent; the result does
+/// not depend on the threads). Throws ShapeError for the first failing prototype in order.
+std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
+                                   const StepOptions& o) {
+  const size_t n = prototypes.size();
+  std::vector<TopoDS_Shape> shapes(n);
+  std::vector<std::string> errors(n);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        shapes[i] = buildShape(prototypes[i], o);
+      } catch (const ShapeError& e) {
+        errors[i] = prototypes[i].name + ": " + e.message;
+      } catch (const Standard_Failure& e) {
+        errors[i] = prototypes[i].name + ": OpenCASCADE: " + e.GetMessageString();
+      } catch (const std::exception& e) {
+        errors[i] = prototypes[i].name + ": " + e.what();
+      }
+    }
+  };
+  const size_t threads = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (size_t i = 0; i < n; ++i)
+    if (!errors[i].empty()) throw ShapeError{errors[i]};
+  return shapes;
+}
+
+TDF_Label addPrototype(const Handle(TDocStd_Document)& doc, const StepPrototype& p,
+                       const TopoDS_Shape& s) {
+  Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+  TDF_Label label = shapes->AddShape(s, false);
+  TDataStd_Name::Set(label, TCollection_ExtendedString(p.name.c_str()));
+  colours->SetColor(label, colour(p.colour), XCAFDoc_ColorGen);
+  return label;
+}
+
+/// Writes the document with the schema and unit set in the order OpenCASCADE honours, a fixed
+/// header (no timestamps), to a temporary file renamed into place.
+Status writeDocument(const Handle(TDocStd_Document)& doc, const std::string& path,
+                     const std::string& productName, const StepOptions& o) {
+  Interface_Static::SetCVal("write.step.schema", o.schema == StepSchema::kAP242 ? "AP242DIS" : "AP214IS");
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  Interface_Static::SetIVal("write.step.assembly", 1);
+  Interface_Static::SetIVal("write.surfacecurve.mode", 1);
+  STEPCAFControl_Writer writer;
+  writer.SetNameMode(true);
+  writer.SetColorMode(true);
+  writer.SetLayerMode(false);
+  writer.SetPropsMode(false);
+  writer.SetSHUOMode(false);
+  if (!writer.Transfer(doc, STEPControl_AsIs))
+    return Status::internal(path + ": OpenCASCADE could not transfer the shapes to STEP");
+  Handle(StepData_StepModel) model = writer.ChangeWriter().Model();
+  APIHeaderSection_MakeHeader header(model);
+  header.SetName(new TCollection_HAsciiString(productName.c_str()));
+  header.SetTimeStamp(new TCollection_HAsciiString("2000-01-01T00:00:00"));
+  header.SetAuthorValue(1, new TCollection_HAsciiString("rotpatch"));
+  header.SetOrganizationValue(1, new TCollection_HAsciiString("rotpatch"));
+  header.SetPreprocessorVersion(new TCollection_HAsciiString("rotpatch with Open CASCADE STEP"));
+  header.SetOriginatingSystem(new TCollection_HAsciiString("rotpatch"));
+  header.SetAuthorisation(new TCollection_HAsciiString(""));
+  header.SetDescriptionValue(1, new TCollection_HAsciiString("rotpatch fabrication output, mm"));
+  header.Apply(model);
+  static int counter = 0;
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  if (writer.Write(tmp.c_str()) != IFSelect_RetDone) {
+    std::remove(tmp.c_str());
+    return Status::io(path + ": cannot be written");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::io(path + ": cannot be written");
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+double BeamSection::size() const {
+  return shape == Shape::kCircular ? diameterMm : std::max(widthMm, heightMm);
+}
+
+Result<BeamSection> parseBeamSection(const std::string& text) {
+  BeamSection s;
+  auto positive = [](const std::string& t, double& v) {
+    char* end = nullptr;
+    v = std::strtod(t.c_str(), &end);
+    return !t.empty() && end && *end == '\0' && std::isfinite(v) && v > 0;
+  };
+  const std::string bad = "--beam-section: expected rect:WxH, rect:W or circle:D in mm, got '" + text + "'";
+  if (text.rfind("circle:", 0) == 0) {
+    s.shape = BeamSection::Shape::kCircular;
+    if (!positive(text.substr(7), s.diameterMm)) return Status::invalidInput(bad);
+    return s;
+  }
+  if (text.rfind("rect:", 0) == 0) {
+    s.shape = BeamSection::Shape::kRectangular;
+    const std::string dims = text.substr(5);
+    const size_t x = dims.find('x');
+    if (x == std::string::npos) {
+      if (!positive(dims, s.widthMm)) return Status::invalidInput(bad);
+      s.heightMm = s.widthMm;
+      return s;
+    }
+    if (!positive(dims.substr(0, x), s.widthMm) || !positive(dims.substr(x + 1), s.heightMm))
+      return Status::invalidInput(bad);
+    return s;
+  }
+  return Status::invalidInput(bad);
+}
+
+Status writePrototypeStep(const std::string& path, const StepPrototype& prototype,
+                          const StepOptions& options) {
+  return writeStepFiles({prototype}, {path}, "", "", {}, options);
+}
+
+Status writeAssemblyStep(const std::string& path, const std::string& name,
+                         const std::vector<StepPrototype>& prototypes,
+                         const std::vector<StepInstance>& instances, const StepOptions& options) {
+  return writeStepFiles(prototypes, std::vector<std::string>(prototypes.size()), path, name,
+                        instances, options);
+}
+
+Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
+                      const std::vector<std::string>& prototypePaths,
+                      const std::string& assemblyPath, const std::string& assemblyName,
+                      const std::vector<StepInstance>& instances, const StepOptions& options) {
+  initOcct();
+  if (prototypePaths.size() != prototypes.size())
+    return Status::internal("writeStepFiles: one path per prototype expected");
+  for (const StepInstance& in : instances) {
+    if (in.prototype < 0 || in.prototype >= static_cast<int>(prototypes.size()))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no prototype");
+    if (!in.placement.R.allFinite() || !in.placement.t.allFinite() ||
+        in.placement.R.determinant() < 0.5)
+      return Status::invalidInput(assemblyPath + ": instance " + in.name +
+                                  " is not a proper rigid motion");
+  }
+  std::string where = assemblyPath;
+  try {
+    const std::vector<TopoDS_Shape> built = buildAll(prototypes, options);
+    for (size_t i = 0; i < prototypes.size(); ++i) {
+      if (prototypePaths[i].empty()) continue;
+      where = prototypePaths[i];
+      Handle(TDocStd_Document) doc = newDocument();
+      addPrototype(doc, prototypes[i], built[i]);
+      Status st = writeDocument(doc, prototypePaths[i], prototypes[i].name, options);
+      doc->Close();
+      ROTPATCH_RETURN_IF_ERROR(st);
+    }
+    if (assemblyPath.empty()) return Status::ok();
+    where = assemblyPath;
+    Handle(TDocStd_Document) doc = newDocument();
+    Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    shapes->SetAutoNaming(false);
+    std::vector<TDF_Label> labels;
+    for (size_t i = 0; i < prototypes.size(); ++i)
+      labels.push_back(addPrototype(doc, prototypes[i], built[i]));
+    TDF_Label assembly = shapes->NewShape();
+    TDataStd_Name::Set(assembly, TCollection_ExtendedString(assemblyName.c_str()));
+    for (const StepInstance& in : instances) {
+      TDF_Label c = shapes->AddComponent(assembly, labels[in.prototype],
+                                         TopLoc_Location(toTrsf(in.placement)));
+      TDataStd_Name::Set(c, TCollection_ExtendedString(in.name.c_str()));
+    }
+    shapes->UpdateAssemblies();
+    Status st = writeDocument(doc, assemblyPath, assemblyName, options);
+    doc->Close();
+    return st;
+  } catch (const ShapeError& e) {
+    return Status::internal(where + ": " + e.message);
+  } catch (const Standard_Failure& e) {
+    return Status::internal(where + ": OpenCASCADE: " + e.GetMessageString());
+  }
+}
+
+}  // namespace rotpatch

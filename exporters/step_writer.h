@@ -1,0 +1,105 @@
+#pragma once
+// STEP output with OpenCASCADE's XCAF (issue 6, item 1): one file per congruence class with the
+// prototype in its local frame, and one assembly of the whole structure in which each class is
+// one product placed by transforms (instances, not copies), named by class and part id and
+// coloured per class. Panels are exact surfaces (rotational panels a trimmed surface of
+// revolution of their B-spline profile, paper Section 1; bilinear panels degree-1 B-spline
+// surfaces), beams solids with their end cuts, nodes hub solids with stubs along their members.
+// Millimetres; AP214 by default, AP242 as an option. OpenCASCADE stays inside the .cpp.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fabrication/structure.h"
+#include "geometry/status.h"
+
+namespace rotpatch {
+
+/// Application protocol of the STEP files.
+enum class StepSchema { kAP214, kAP242 };
+
+/// Cross-section of beams and webs (--beam-section rect:WxH | circle:D, mm).
+struct BeamSection {
+  enum class Shape { kRectangular, kCircular };
+  Shape shape = Shape::kRectangular;
+  double widthMm = 60.0;     ///< rectangular: along the section frame's y
+  double heightMm = 120.0;   ///< rectangular: along the section frame's z (the node normal)
+  double diameterMm = 100.0; ///< circular
+  /// The largest extent of the section, mm.
+  double size() const;
+};
+
+/// Parses "rect:WxH", "rect:W" (square) or "circle:D" (mm); an error names the option.
+Result<BeamSection> parseBeamSection(const std::string& text);
+
+/// Options of the STEP files.
+struct StepOptions {
+  StepSchema schema = StepSchema::kAP214;
+  /// Panel thickness, mm: 0 writes panels as surfaces (open shells), > 0 as solids thickened
+  /// toward the back (against the front normal).
+  double panelThicknessMm = 0.0;
+  BeamSection beamSection;
+  /// Node hubs: a sphere of this radius (0: 0.75 of the section size plus 10 mm) with a round
+  /// stub along each member reaching this far beyond the sphere (0: half the hub radius).
+  double hubRadiusMm = 0.0;
+  double stubLengthMm = 0.0;
+  /// Check every shape with BRepCheck before writing (an invalid shape is an error).
+  bool checkShapes = true;
+};
+
+/// What a prototype is made of.
+enum class StepShapeKind { kPanel, kBeam, kNode };
+
+/// One class prototype, in its local frame (mm).
+struct StepPrototype {
+  std::string name;   ///< the class id ("P-07"), the product name
+  std::array<double, 3> colour{0.8, 0.8, 0.8};  ///< sRGB in [0, 1]
+  StepShapeKind kind = StepShapeKind::kPanel;
+  // kPanel
+  fabrication::PanelSurface panel;
+  Vec3 panelFront = Vec3::UnitZ();  ///< the front normal (the face is oriented to it)
+  /// Panel edges offset inward by this much (half the joint width), mm.
+  double panelInsetMm = 0.0;
+  // kBeam: the member from end 0 to end 1, its section frame (columns x along the member, y, z)
+  // and its end cuts.
+  std::array<Vec3, 2> beamEnds;
+  Mat3 beamFrame = Mat3::Identity();
+  std::array<fabrication::EndCut, 2> beamCuts;
+  // kNode: the node, its normal and the unit directions of its members.
+  Vec3 nodePosition = Vec3::Zero();
+  Vec3 nodeNormal = Vec3::UnitZ();
+  std::vector<Vec3> nodeDirections;
+};
+
+/// One part in the assembly: the prototype and the proper rigid motion that takes it there.
+struct StepInstance {
+  int prototype = -1;  ///< index into the prototypes
+  std::string name;    ///< the part id ("P-07-03")
+  fabrication::Placement placement;  ///< det R = +1
+};
+
+/// Writes one prototype as a STEP file (one product named after it, coloured). Errors: kIo for
+/// a file that cannot be written, kInternal for a shape OpenCASCADE cannot build or that fails
+/// BRepCheck (the message names the prototype).
+Status writePrototypeStep(const std::string& path, const StepPrototype& prototype,
+                          const StepOptions& options = {});
+
+/// Writes the assembly `name`: one product per prototype, one component per instance (named
+/// after it) placed by its transform. Errors as writePrototypeStep, and kInvalidInput for an
+/// instance with a bad prototype index or an improper placement.
+Status writeAssemblyStep(const std::string& path, const std::string& name,
+                         const std::vector<StepPrototype>& prototypes,
+                         const std::vector<StepInstance>& instances,
+                         const StepOptions& options = {});
+
+/// Builds every prototype's shape once (on all cores) and writes prototype i to
+/// prototypePaths[i] (skipped when empty) and, unless assemblyPath is empty, the assembly of the
+/// instances. Errors as above; files written before a failure stay (callers that need all or
+/// nothing write into a staging directory).
+Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
+                      const std::vector<std::string>& prototypePaths,
+                      const std::string& assemblyPath, const std::string& assemblyName,
+                      const std::vector<StepInstance>& instances, const StepOptions& options = {});
+
+}  // namespace rotpatch
