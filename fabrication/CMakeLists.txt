@@ -1,5 +1,13 @@
 # rotpatch::fabrication — parts, congruence classes, space frames, panel surfaces.
 add_library(rotpatch_fabrication
+  congruence.cpp
+  fabricate.cpp
+  panel_surface.cpp
+  parts.cpp
+  quad_topology.cpp
+  rows.cpp
+  run_input.cpp
+  space_frame.cpp
   structure.cpp
 )
 add_library(rotpatch::fabrication ALIAS rotpatch_fabrication)

@@ -16,8 +16,9 @@ enum class OrderingKind {
   /// (the 3 x 3 grid of a curved quad panel). Proper motions: cyclic shifts; mirrors: reversed
   /// cycles (the front side stays the front).
   kCycle = 0,
-  /// Point 0 fixed (node centre), points [1, n) a cycle (members in order about the normal).
-  /// Proper: cyclic shifts; mirrors: reversed cycles.
+  /// The first `fixedCount` points fixed (node centre, a vertical member), the rest a cycle of
+  /// groups of `groupSize` points (members in order about the node normal). Proper: cyclic
+  /// shifts of the groups; mirrors: the groups in reversed order.
   kStar = 1,
   /// Points (end0, end1, normal0, normal1): the identity or the two ends swapped, both proper
   /// (a member turned end for end) and, with mirrors, both improper.
@@ -29,6 +30,8 @@ struct ShapeInput {
   std::vector<Vec3> points;
   OrderingKind ordering = OrderingKind::kCycle;
   int cycleLength = 0;  ///< kCycle: corners in the cycle (the rest are grid points)
+  int fixedCount = 1;   ///< kStar: leading points that stay in place
+  int groupSize = 1;    ///< kStar: points per group of the cycle
   /// Parts with the same non-negative `unit` are known congruent (a row already checked) and are
   /// classified together; -1 for none.
   int unit = -1;
@@ -69,6 +72,9 @@ struct Classification {
   std::vector<int> classOf;              ///< per shape
   std::vector<int> prototypes;           ///< per class: the prototype shape
   std::vector<Alignment> alignments;     ///< per shape: prototype -> shape
+  /// Largest distance of a shape of a caller unit from the unit's first shape (mm); infinite if
+  /// some shape of a unit could not be aligned to it within the tolerance.
+  double unitRadiusMm = 0.0;
 };
 
 /// Options of the classification.

@@ -1,0 +1,537 @@
+#include "fabrication/congruence.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <tuple>
+#include <unordered_map>
+
+namespace rotpatch::fabrication {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Exact duplicates (within this, mm) are merged before the agglomeration: a fixed value, so
+/// that the classes do not depend on the tolerance through it.
+constexpr double kDuplicateMm = 1e-3;
+
+/// The 3 x 3 grid permutation of a quad whose corners are reordered by `corner`
+/// (prototype corner i goes to part corner corner[i]): grid point (a, b) of the prototype lies
+/// at the same bilinear weights as the part's grid point returned.
+std::vector<int> gridPermutation(const std::vector<int>& corner) {
+  auto weights = [](int a, int b) {
+    const double s = a / 2.0, t = b / 2.0;
+    return std::array<double, 4>{(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t};
+  };
+  std::vector<int> perm(9, -1);
+  for (int b = 0; b < 3; ++b)
+    for (int a = 0; a < 3; ++a) {
+      const auto w = weights(a, b);
+      for (int bb = 0; bb < 3 && perm[b * 3 + a] < 0; ++bb)
+        for (int aa = 0; aa < 3; ++aa) {
+          const auto w2 = weights(aa, bb);
+          bool same = true;
+          for (int i = 0; i < 4; ++i) same = same && std::abs(w2[corner[i]] - w[i]) < 1e-12;
+          if (same) {
+            perm[b * 3 + a] = bb * 3 + aa;
+            break;
+          }
+        }
+    }
+  return perm;
+}
+
+/// Sorted pairwise distances summarised: (largest, mean). Two shapes within `tol` of each other
+/// under a rigid motion differ by at most 2 tol in each.
+struct Prepared {
+  int n = 0;
+  OrderingKind kind = OrderingKind::kCycle;
+  int cycle = 0;
+  int fixed = 0, group = 0;
+  std::vector<double> dist;  // n x n
+  double sigMax = 0.0, sigMean = 0.0;
+};
+
+Prepared prepare(const ShapeInput& s) {
+  Prepared p;
+  p.n = static_cast<int>(s.points.size());
+  p.kind = s.ordering;
+  p.cycle = s.ordering == OrderingKind::kCycle ? s.cycleLength : 0;
+  p.fixed = s.ordering == OrderingKind::kStar ? s.fixedCount : 0;
+  p.group = s.ordering == OrderingKind::kStar ? s.groupSize : 0;
+  p.dist.assign(static_cast<size_t>(p.n) * p.n, 0.0);
+  double sum = 0.0;
+  int pairs = 0;
+  for (int i = 0; i < p.n; ++i)
+    for (int j = i + 1; j < p.n; ++j) {
+      const double d = (s.points[i] - s.points[j]).norm();
+      p.dist[i * p.n + j] = p.dist[j * p.n + i] = d;
+      p.sigMax = std::max(p.sigMax, d);
+      sum += d;
+      ++pairs;
+    }
+  p.sigMean = pairs ? sum / pairs : 0.0;
+  return p;
+}
+
+bool sameType(const Prepared& a, const Prepared& b) {
+  return a.n == b.n && a.kind == b.kind && a.cycle == b.cycle && a.fixed == b.fixed &&
+         a.group == b.group;
+}
+
+bool distancesAgree(const Prepared& a, const Prepared& b, const std::vector<int>& perm,
+                    double slack) {
+  const int n = a.n;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (std::abs(a.dist[i * n + j] - b.dist[perm[i] * n + perm[j]]) > slack) return false;
+  return true;
+}
+
+struct OrderingCache {
+  std::map<std::tuple<int, int, int, int, int, bool>, std::vector<Ordering>> cache;
+  const std::vector<Ordering>& get(const ShapeInput& s, bool mirror) {
+    const bool star = s.ordering == OrderingKind::kStar;
+    auto key = std::make_tuple(static_cast<int>(s.ordering), static_cast<int>(s.points.size()),
+                               s.ordering == OrderingKind::kCycle ? s.cycleLength : 0,
+                               star ? s.fixedCount : 0, star ? s.groupSize : 0, mirror);
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, admissibleOrderings(s, mirror)).first;
+    return it->second;
+  }
+};
+
+Alignment bestPrepared(const ShapeInput& from, const Prepared& pf, const ShapeInput& to,
+                       const Prepared& pt, const std::vector<Ordering>& orderings, double bound) {
+  Alignment best;
+  best.residual = kInf;
+  if (!sameType(pf, pt)) return best;
+  const double slack = std::isfinite(bound) ? 2.0 * bound + 1e-9 : kInf;
+  for (const auto& o : orderings) {
+    if (std::isfinite(slack) && !distancesAgree(pf, pt, o.perm, slack)) continue;
+    Alignment a = kabsch(from.points, to.points, o.perm, o.mirror);
+    if (a.valid && a.residual < best.residual) best = std::move(a);
+  }
+  return best;
+}
+
+Placement compose(const Placement& second, const Placement& first) {
+  Placement p;
+  p.R = second.R * first.R;
+  p.t = second.R * first.t + second.t;
+  return p;
+}
+
+double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                  const Placement& pl, const std::vector<int>& perm) {
+  double r = 0.0;
+  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (pl.apply(from[k]) - to[perm[k]]).norm());
+  return r;
+}
+
+/// Buckets of a signature grid with cells of size h.
+struct SignatureGrid {
+  double h = 1.0;
+  std::unordered_map<long long, std::vector<int>> cells;
+  static long long key(long long a, long long b, int n) {
+    return (a * 1000003LL + b) * 64 + n;
+  }
+  long long cellOf(double v) const { return static_cast<long long>(std::floor(v / h)); }
+  void insert(const Prepared& p, int id) {
+    cells[key(cellOf(p.sigMax), cellOf(p.sigMean), p.n)].push_back(id);
+  }
+  template <class F>
+  void forNeighbours(const Prepared& p, F&& f) const {
+    const long long a = cellOf(p.sigMax), b = cellOf(p.sigMean);
+    for (long long da = -1; da <= 1; ++da)
+      for (long long db = -1; db <= 1; ++db) {
+        auto it = cells.find(key(a + da, b + db, p.n));
+        if (it == cells.end()) continue;
+        for (int id : it->second) f(id);
+      }
+  }
+};
+
+}  // namespace
+
+std::vector<Ordering> admissibleOrderings(const ShapeInput& shape, bool allowMirror) {
+  std::vector<Ordering> out;
+  const int n = static_cast<int>(shape.points.size());
+  switch (shape.ordering) {
+    case OrderingKind::kCycle: {
+      const int c = shape.cycleLength > 0 ? shape.cycleLength : n;
+      const bool grid = c == 4 && n == 13;
+      for (int rev = 0; rev < (allowMirror ? 2 : 1); ++rev)
+        for (int k = 0; k < c; ++k) {
+          Ordering o;
+          o.mirror = rev == 1;
+          o.perm.resize(n);
+          for (int i = 0; i < c; ++i) o.perm[i] = rev ? ((k - i) % c + c) % c : (i + k) % c;
+          if (grid) {
+            const auto g = gridPermutation(std::vector<int>(o.perm.begin(), o.perm.begin() + 4));
+            for (int i = 0; i < 9; ++i) o.perm[4 + i] = 4 + g[i];
+          } else {
+            for (int i = c; i < n; ++i) o.perm[i] = i;
+          }
+          out.push_back(std::move(o));
+        }
+      break;
+    }
+    case OrderingKind::kStar: {
+      const int f = std::clamp(shape.fixedCount, 0, n);
+      const int g = std::max(1, shape.groupSize);
+      const int m = (n - f) / g;  // groups
+      for (int rev = 0; rev < (allowMirror ? 2 : 1); ++rev)
+        for (int k = 0; k < std::max(m, 1); ++k) {
+          Ordering o;
+          o.mirror = rev == 1;
+          o.perm.resize(n);
+          std::iota(o.perm.begin(), o.perm.end(), 0);
+          for (int i = 0; i < m; ++i) {
+            const int j = rev ? ((k - i) % m + m) % m : (i + k) % m;
+            for (int q = 0; q < g; ++q) o.perm[f + i * g + q] = f + j * g + q;
+          }
+          out.push_back(std::move(o));
+        }
+      break;
+    }
+    case OrderingKind::kEnds: {
+      for (int mir = 0; mir < (allowMirror ? 2 : 1); ++mir) {
+        Ordering id, swap;
+        id.mirror = swap.mirror = mir == 1;
+        id.perm.resize(n);
+        std::iota(id.perm.begin(), id.perm.end(), 0);
+        swap.perm = id.perm;
+        if (n >= 2) std::swap(swap.perm[0], swap.perm[1]);
+        if (n >= 4) std::swap(swap.perm[2], swap.perm[3]);
+        out.push_back(std::move(id));
+        out.push_back(std::move(swap));
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+Alignment kabsch(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                 const std::vector<int>& perm, bool mirror) {
+  Alignment a;
+  a.perm = perm;
+  const size_t n = from.size();
+  if (n == 0 || to.size() != n || perm.size() != n) return a;
+  Vec3 cf = Vec3::Zero(), ct = Vec3::Zero();
+  for (size_t k = 0; k < n; ++k) {
+    cf += from[k];
+    ct += to[k];
+  }
+  cf /= static_cast<double>(n);
+  ct /= static_cast<double>(n);
+  Mat3 H = Mat3::Zero();
+  for (size_t k = 0; k < n; ++k) H += (from[k] - cf) * (to[perm[k]] - ct).transpose();
+  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat3 U = svd.matrixU(), V = svd.matrixV();
+  const double s = (V * U.transpose()).determinant() < 0 ? -1.0 : 1.0;
+  Mat3 D = Mat3::Identity();
+  D(2, 2) = mirror ? -s : s;
+  a.placement.R = V * D * U.transpose();
+  a.placement.t = ct - a.placement.R * cf;
+  a.residual = residualOf(from, to, a.placement, perm);
+  a.valid = true;
+  return a;
+}
+
+Alignment bestAlignment(const ShapeInput& from, const ShapeInput& to, bool allowMirror,
+                        double bound) {
+  const Prepared pf = prepare(from), pt = prepare(to);
+  Alignment best =
+      bestPrepared(from, pf, to, pt, admissibleOrderings(from, allowMirror), bound);
+  if (!(best.residual <= bound)) best.valid = best.valid && !std::isfinite(bound);
+  return best;
+}
+
+Classification classifyShapes(const std::vector<ShapeInput>& shapes,
+                              const CongruenceOptions& options) {
+  const int n = static_cast<int>(shapes.size());
+  const bool mirror = options.allowMirror;
+  OrderingCache orderings;
+  std::vector<Prepared> prep(n);
+  for (int i = 0; i < n; ++i) prep[i] = prepare(shapes[i]);
+
+  // Stage 1: units. Shapes of one caller unit (a row) form one item with its first shape as
+  // representative; the others are items of their own. Items within kDuplicateMm of an earlier
+  // leader join it. The radius of the resulting groups bounds every member's distance from the
+  // group's representative: the agglomeration then runs at tol - margin.
+  std::vector<int> itemRep;                 // representative shape of each item
+  std::vector<std::vector<int>> itemShapes; // shapes of each item
+  std::vector<Placement> toRep(n);          // item representative -> shape
+  std::vector<std::vector<int>> toRepPerm(n);
+  std::vector<double> toRepResidual(n, 0.0);
+  {
+    std::unordered_map<int, int> unitItem;
+    for (int i = 0; i < n; ++i) {
+      int item;
+      if (shapes[i].unit >= 0) {
+        auto it = unitItem.find(shapes[i].unit);
+        if (it == unitItem.end()) {
+          item = static_cast<int>(itemRep.size());
+          unitItem.emplace(shapes[i].unit, item);
+          itemRep.push_back(i);
+          itemShapes.emplace_back();
+        } else {
+          item = it->second;
+        }
+      } else {
+        item = static_cast<int>(itemRep.size());
+        itemRep.push_back(i);
+        itemShapes.emplace_back();
+      }
+      itemShapes[item].push_back(i);
+    }
+  }
+  double margin = kDuplicateMm;
+  double unitRadius = 0.0;
+  for (size_t it = 0; it < itemRep.size(); ++it) {
+    const int r = itemRep[it];
+    for (int s : itemShapes[it]) {
+      if (s == r) {
+        toRepPerm[s].resize(shapes[s].points.size());
+        std::iota(toRepPerm[s].begin(), toRepPerm[s].end(), 0);
+        continue;
+      }
+      Alignment a = bestPrepared(shapes[r], prep[r], shapes[s], prep[s],
+                                 orderings.get(shapes[r], mirror), options.toleranceMm);
+      toRep[s] = a.placement;
+      toRepPerm[s] = a.perm;
+      toRepResidual[s] = a.valid ? a.residual : kInf;
+      unitRadius = std::max(unitRadius, toRepResidual[s]);
+    }
+  }
+  // Leader clustering of the items at kDuplicateMm.
+  std::vector<int> groupOfItem(itemRep.size(), -1);
+  std::vector<int> groupLeader;  // item
+  std::vector<Placement> itemToLeader(itemRep.size());
+  std::vector<std::vector<int>> itemToLeaderPerm(itemRep.size());
+  {
+    SignatureGrid grid;
+    grid.h = 2.0 * kDuplicateMm;
+    for (size_t it = 0; it < itemRep.size(); ++it) {
+      const int r = itemRep[it];
+      int found = -1;
+      Alignment foundA;
+      grid.forNeighbours(prep[r], [&](int g) {
+        if (found >= 0 && g > found) return;
+        const int lr = itemRep[groupLeader[g]];
+        if (!sameType(prep[lr], prep[r])) return;
+        Alignment a = bestPrepared(shapes[lr], prep[lr], shapes[r], prep[r],
+                                   orderings.get(shapes[lr], mirror), kDuplicateMm);
+        if (a.valid && a.residual <= kDuplicateMm && (found < 0 || g < found)) {
+          found = g;
+          foundA = std::move(a);
+        }
+      });
+      if (found < 0) {
+        found = static_cast<int>(groupLeader.size());
+        groupLeader.push_back(static_cast<int>(it));
+        grid.insert(prep[r], found);
+        itemToLeaderPerm[it].resize(shapes[r].points.size());
+        std::iota(itemToLeaderPerm[it].begin(), itemToLeaderPerm[it].end(), 0);
+      } else {
+        itemToLeader[it] = foundA.placement;
+        itemToLeaderPerm[it] = foundA.perm;
+      }
+      groupOfItem[it] = found;
+    }
+  }
+  margin += unitRadius;
+  Classification out;
+  out.unitRadiusMm = unitRadius;
+  const int G = static_cast<int>(groupLeader.size());
+  auto groupRep = [&](int g) { return itemRep[groupLeader[g]]; };
+
+  // Stage 2: minimax-linkage agglomeration of the groups at tol' = tol - margin. The linkage of
+  // two clusters is the smallest, over members x of their union, of the largest distance from x
+  // to a member of the union; clusters merge in order of increasing linkage (ties by their
+  // smallest group) while it is at most tol'. Linkages up to tol' only involve pairs within tol',
+  // which the signature grid finds; so the merge sequence does not depend on the tolerance and a
+  // larger tolerance only extends it (never more classes).
+  const double tolA = options.toleranceMm - margin;
+  std::vector<std::unordered_map<int, double>> nbr(G);
+  if (tolA > 0) {
+    SignatureGrid grid;
+    grid.h = 2.0 * tolA;
+    for (int g = 0; g < G; ++g) grid.insert(prep[groupRep(g)], g);
+    for (int g = 0; g < G; ++g) {
+      const int r = groupRep(g);
+      grid.forNeighbours(prep[r], [&](int h) {
+        if (h <= g) return;
+        const int hr = groupRep(h);
+        if (!sameType(prep[r], prep[hr])) return;
+        if (std::abs(prep[r].sigMax - prep[hr].sigMax) > 2 * tolA ||
+            std::abs(prep[r].sigMean - prep[hr].sigMean) > 2 * tolA)
+          return;
+        Alignment a = bestPrepared(shapes[r], prep[r], shapes[hr], prep[hr],
+                                   orderings.get(shapes[r], mirror), tolA);
+        if (a.valid && a.residual <= tolA) {
+          nbr[g][h] = a.residual;
+          nbr[h][g] = a.residual;
+        }
+      });
+    }
+  }
+  auto dist = [&](int a, int b) -> double {
+    if (a == b) return 0.0;
+    auto it = nbr[a].find(b);
+    return it == nbr[a].end() ? kInf : it->second;
+  };
+  struct Cluster {
+    std::vector<int> groups;  // sorted
+    bool alive = true;
+    int version = 0;
+  };
+  std::vector<Cluster> clusters(G);
+  std::vector<int> clusterOf(G);
+  for (int g = 0; g < G; ++g) {
+    clusters[g].groups = {g};
+    clusterOf[g] = g;
+  }
+  // Linkage and prototype of the union of two clusters.
+  auto linkage = [&](const Cluster& a, const Cluster& b, int& proto) {
+    double best = kInf;
+    proto = -1;
+    for (const auto* side : {&a, &b})
+      for (int x : side->groups) {
+        double r = 0.0;
+        for (const auto* other : {&a, &b}) {
+          for (int y : other->groups) {
+            r = std::max(r, dist(x, y));
+            if (r > best) break;
+          }
+          if (r > best) break;
+        }
+        if (r < best || (r == best && x < proto)) {
+          best = r;
+          proto = x;
+        }
+      }
+    return best;
+  };
+  struct Candidate {
+    double link;
+    int lo, hi;  // smallest group of each cluster (tie-break)
+    int a, b, va, vb;
+    bool operator>(const Candidate& o) const {
+      return std::tie(link, lo, hi) > std::tie(o.link, o.lo, o.hi);
+    }
+  };
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
+  auto pushPairs = [&](int c) {
+    std::vector<int> adj;
+    for (int g : clusters[c].groups)
+      for (const auto& [h, d] : nbr[g]) {
+        (void)d;
+        const int o = clusterOf[h];
+        if (o != c) adj.push_back(o);
+      }
+    std::sort(adj.begin(), adj.end());
+    adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
+    for (int o : adj) {
+      int proto;
+      const double l = linkage(clusters[c], clusters[o], proto);
+      if (!(l <= tolA)) continue;
+      const int lc = clusters[c].groups.front(), lo = clusters[o].groups.front();
+      queue.push({l, std::min(lc, lo), std::max(lc, lo), c, o, clusters[c].version,
+                  clusters[o].version});
+    }
+  };
+  for (int c = 0; c < G; ++c)
+    if (!nbr[c].empty()) pushPairs(c);
+  while (!queue.empty()) {
+    Candidate top = queue.top();
+    queue.pop();
+    Cluster& A = clusters[top.a];
+    Cluster& B = clusters[top.b];
+    if (!A.alive || !B.alive || A.version != top.va || B.version != top.vb) continue;
+    const int keep = top.a, gone = top.b;
+    std::vector<int> merged;
+    std::merge(A.groups.begin(), A.groups.end(), B.groups.begin(), B.groups.end(),
+               std::back_inserter(merged));
+    clusters[keep].groups = std::move(merged);
+    clusters[keep].version++;
+    clusters[gone].alive = false;
+    clusters[gone].groups.clear();
+    for (int g : clusters[keep].groups) clusterOf[g] = keep;
+    pushPairs(keep);
+  }
+
+  // Stage 3: classes in order of their first shape; prototypes; alignments of every shape.
+  out.classOf.assign(n, -1);
+  out.alignments.resize(n);
+  std::vector<int> clusterClass(G, -1);
+  std::vector<int> clusterProto(G, -1);
+  for (int c = 0; c < G; ++c) {
+    if (!clusters[c].alive) continue;
+    int proto;
+    Cluster empty;
+    empty.groups.clear();
+    linkage(clusters[c], empty, proto);
+    clusterProto[c] = proto;
+  }
+  std::vector<int> itemOfShape(n, -1);
+  for (size_t it = 0; it < itemShapes.size(); ++it)
+    for (int s : itemShapes[it]) itemOfShape[s] = static_cast<int>(it);
+  for (int i = 0; i < n; ++i) {
+    const int g = groupOfItem[itemOfShape[i]];
+    const int c = clusterOf[g];
+    if (clusterClass[c] < 0) {
+      clusterClass[c] = static_cast<int>(out.prototypes.size());
+      out.prototypes.push_back(groupRep(clusterProto[c]));
+    }
+    out.classOf[i] = clusterClass[c];
+  }
+  for (int i = 0; i < n; ++i) {
+    const int p = out.prototypes[out.classOf[i]];
+    if (p == i) {
+      Alignment a;
+      a.perm.resize(shapes[i].points.size());
+      std::iota(a.perm.begin(), a.perm.end(), 0);
+      a.valid = true;
+      out.alignments[i] = std::move(a);
+      continue;
+    }
+    Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],
+                                    orderings.get(shapes[p], mirror), options.toleranceMm);
+    if (!(direct.valid && direct.residual <= options.toleranceMm)) {
+      // The chain prototype -> group leader -> item representative -> shape (each within its
+      // bound; the least-squares alignment of the ends need not be the best in the largest
+      // distance).
+      const int it = itemOfShape[i];
+      const int leaderItem = groupLeader[groupOfItem[it]];
+      const int lr = itemRep[leaderItem];
+      Alignment first = bestPrepared(shapes[p], prep[p], shapes[lr], prep[lr],
+                                     orderings.get(shapes[p], mirror), kInf);
+      Placement pl = first.placement;
+      std::vector<int> perm = first.perm;
+      auto chain = [&](const Placement& step, const std::vector<int>& stepPerm) {
+        pl = compose(step, pl);
+        for (auto& k : perm) k = stepPerm[k];
+      };
+      if (it != leaderItem) chain(itemToLeader[it], itemToLeaderPerm[it]);
+      if (i != itemRep[it]) chain(toRep[i], toRepPerm[i]);
+      Alignment chained;
+      chained.placement = pl;
+      chained.perm = perm;
+      chained.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
+      chained.valid = true;
+      if (!direct.valid || chained.residual < direct.residual) direct = std::move(chained);
+    }
+    out.alignments[i] = std::move(direct);
+  }
+  return out;
+}
+
+}  // namespace rotpatch::fabrication

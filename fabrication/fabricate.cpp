@@ -1,0 +1,459 @@
+#include "fabrication/fabricate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "fabrication/congruence.h"
+#include "fabrication/panel_surface.h"
+#include "fabrication/parts.h"
+#include "fabrication/quad_topology.h"
+#include "fabrication/rows.h"
+
+namespace rotpatch::fabrication {
+
+namespace {
+
+/// The smallest tolerance accepted: exact duplicates are merged at 1 um before the
+/// classification (congruence.cpp), so the tolerance must leave room above it.
+constexpr double kMinToleranceMm = 0.01;
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+Vec3 unitOr(const Vec3& v, const Vec3& fallback) {
+  const double n = v.norm();
+  return n > 1e-300 ? Vec3(v / n) : fallback;
+}
+
+Vec3 anyNormal(const Vec3& x) {
+  const Vec3 t = std::abs(x.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  return x.cross(t).normalized();
+}
+
+/// A right-handed frame with z along `z` and x along `x` made normal to z.
+Placement frameOf(const Vec3& origin, const Vec3& z, const Vec3& xHint) {
+  Placement f;
+  const Vec3 zz = unitOr(z, Vec3::UnitZ());
+  Vec3 x = xHint - xHint.dot(zz) * zz;
+  x = unitOr(x, anyNormal(zz));
+  f.R.col(0) = x;
+  f.R.col(1) = zz.cross(x);
+  f.R.col(2) = zz;
+  f.t = origin;
+  return f;
+}
+
+double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                     const Placement& p, const std::vector<int>& perm) {
+  double r = 0.0;
+  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (p.apply(from[k]) - to[perm[k]]).norm());
+  return r;
+}
+
+/// Smallest residual of a fixed motion over the proper orderings of a shape.
+double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const Placement& p) {
+  double best = std::numeric_limits<double>::infinity();
+  if (from.points.size() != to.points.size()) return best;
+  for (const auto& o : admissibleOrderings(from, false))
+    best = std::min(best, residualUnder(from.points, to.points, p, o.perm));
+  return best;
+}
+
+struct Labels {
+  int patch = -1, row = -1;
+};
+
+Labels vertexLabel(const RowStructure& rs, int v) { return {rs.vertexPatch[v], rs.vertexRow[v]}; }
+
+Labels faceLabel(const FabricationInput& in, int f) {
+  if (in.facePatch.empty()) return {};
+  return {in.facePatch[f], in.faceRow[f]};
+}
+
+Labels pairLabel(Labels a, Labels b) {
+  if (a.patch < 0 || a.patch != b.patch) return {};
+  return {a.patch, std::min(a.row, b.row)};
+}
+
+Labels keyLabel(const PartKey& k, const RowStructure& rs, const FabricationInput& in) {
+  switch (k.tag) {
+    case PartKey::kPanel:
+    case PartKey::kFaceNode:
+    case PartKey::kFaceWeb:
+      return faceLabel(in, k.a);
+    case PartKey::kTopNode:
+    case PartKey::kBottomNode:
+    case PartKey::kVertical:
+      return vertexLabel(rs, k.a);
+    case PartKey::kTopChord:
+    case PartKey::kBottomChord:
+    case PartKey::kDiagonal:
+      return pairLabel(vertexLabel(rs, k.a), vertexLabel(rs, k.b));
+    case PartKey::kDualChord:
+      return pairLabel(faceLabel(in, k.a), faceLabel(in, k.b));
+  }
+  return {};
+}
+
+/// The image of a key under the shift by one column, or false where it is undefined.
+bool shiftKey(const PartKey& k, const RowStructure& rs, PartKey& out) {
+  out = k;
+  auto mapEntity = [&](int x, bool face) { return face ? rs.nextFace[x] : rs.sigma[x]; };
+  out.a = mapEntity(k.a, k.faceA());
+  if (out.a < 0) return false;
+  if (k.b >= 0) {
+    out.b = mapEntity(k.b, k.faceB());
+    if (out.b < 0) return false;
+  }
+  const bool unordered = k.tag == PartKey::kTopChord || k.tag == PartKey::kBottomChord ||
+                         k.tag == PartKey::kDualChord;
+  if (unordered && out.a > out.b) std::swap(out.a, out.b);
+  return true;
+}
+
+}  // namespace
+
+double unitToMillimetres(const std::string& units) {
+  if (units == "m") return 1000.0;
+  if (units == "cm") return 10.0;
+  if (units == "mm") return 1.0;
+  return 0.0;
+}
+
+Result<FabricationModel> fabricate(const FabricationInput& input,
+                                   const FabricationOptions& options) {
+  const std::string& name = input.name;
+  const double unit = unitToMillimetres(options.units);
+  if (unit <= 0)
+    return Status::invalidInput(name + ": unknown unit '" + options.units + "' (m, cm or mm)");
+  if (!(options.scale > 0) || !std::isfinite(options.scale))
+    return Status::invalidInput(name + ": --scale must be positive");
+  if (!(options.toleranceMm >= kMinToleranceMm) || !std::isfinite(options.toleranceMm))
+    return Status::invalidInput(name + ": --tol must be at least " + fmt(kMinToleranceMm) + " mm");
+  if (options.frame != FrameType::kNone && !(options.depthMm > 0 && std::isfinite(options.depthMm)))
+    return Status::invalidInput(name + ": a space frame needs --depth > 0 (mm)");
+  if (!(options.jointWidthMm >= 0) || !std::isfinite(options.jointWidthMm))
+    return Status::invalidInput(name + ": --joint-width must be >= 0");
+  if (!(options.nodeSetbackMm >= 0) || !std::isfinite(options.nodeSetbackMm))
+    return Status::invalidInput(name + ": the node setback must be >= 0");
+  if (options.transitionSubdivision < 2)
+    return Status::invalidInput(name + ": the transition subdivision must be >= 2");
+  const double mm = unit * options.scale;
+
+  FabricationModel model;
+  model.units = "mm";
+  model.inputUnitMm = unit;
+  model.scale = options.scale;
+  model.toleranceMm = options.toleranceMm;
+  model.allowMirror = options.allowMirror;
+  model.frame = options.frame;
+  model.depthMm = options.frame == FrameType::kNone ? 0.0 : options.depthMm;
+  model.diagonals = options.frame == FrameType::kSquare && options.diagonals;
+  model.panelType = options.panels;
+  model.jointWidthMm = options.jointWidthMm;
+  model.nodeSetbackMm = options.nodeSetbackMm;
+
+  const QuadTopology topo = buildQuadTopology(input.mesh);
+  auto rowsOr = buildRowStructure(topo, input);
+  if (!rowsOr) return rowsOr.status();
+  const RowStructure& rs = *rowsOr;
+  std::vector<Vec3> V(input.mesh.points.size());
+  for (size_t i = 0; i < V.size(); ++i) V[i] = input.mesh.points[i] * mm;
+  StructureParts sp = buildStructure(topo, V, model);
+  PanelSurfaceOptions pso;
+  pso.type = options.panels;
+  pso.jointWidthMm = options.jointWidthMm;
+  pso.transitionSubdivision = options.transitionSubdivision;
+  pso.toleranceMm = options.toleranceMm;
+  ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, rs, mm, pso, model));
+
+  // Parts, in the order panels, nodes, members; their shapes for the classification.
+  const int nP = static_cast<int>(model.panels.size());
+  const int nN = static_cast<int>(model.nodes.size());
+  const int nM = static_cast<int>(model.members.size());
+  std::vector<ShapeInput> shapes;
+  std::vector<PartKey> keys;
+  std::vector<std::vector<int>> depV, depF;
+  model.parts.reserve(nP + nN + nM);
+  shapes.reserve(nP + nN + nM);
+  for (int f = 0; f < nP; ++f) {
+    Part p;
+    p.kind = PartKind::kPanel;
+    p.layer = Layer::kTop;
+    p.element = f;
+    p.points = panelPoints(model.panels[f]);
+    ShapeInput s;
+    s.points = p.points;
+    s.ordering = OrderingKind::kCycle;
+    s.cycleLength = static_cast<int>(model.panels[f].surface.corners.size());
+    model.parts.push_back(std::move(p));
+    shapes.push_back(std::move(s));
+    keys.push_back({PartKey::kPanel, f, -1});
+    depV.push_back({});
+    depF.push_back({f});
+  }
+  for (int n = 0; n < nN; ++n) {
+    Part p;
+    p.kind = PartKind::kNode;
+    p.layer = model.nodes[n].layer;
+    p.element = n;
+    p.points = nodePoints(model, n);
+    ShapeInput s;
+    s.points = p.points;
+    s.ordering = OrderingKind::kStar;
+    s.fixedCount = sp.nodeFixed[n];
+    s.groupSize = sp.nodeGroup[n];
+    model.parts.push_back(std::move(p));
+    shapes.push_back(std::move(s));
+    keys.push_back(sp.nodeKeys[n]);
+    depV.push_back(sp.nodeDepV[n]);
+    depF.push_back(sp.nodeDepF[n]);
+  }
+  for (int m = 0; m < nM; ++m) {
+    Part p;
+    p.kind = model.members[m].kind;
+    p.layer = model.members[m].layer;
+    p.element = m;
+    p.points = memberPoints(model.members[m]);
+    ShapeInput s;
+    s.points = p.points;
+    s.ordering = OrderingKind::kEnds;
+    model.parts.push_back(std::move(p));
+    shapes.push_back(std::move(s));
+    keys.push_back(sp.memberKeys[m]);
+    depV.push_back(sp.memberDepV[m]);
+    depF.push_back(sp.memberDepF[m]);
+  }
+  const int nParts = static_cast<int>(model.parts.size());
+  for (int i = 0; i < nParts; ++i) {
+    const Labels l = keyLabel(keys[i], rs, input);
+    model.parts[i].patch = l.patch;
+    model.parts[i].row = l.row;
+  }
+
+  // Rows. Panels: every face strip of a row group, the whole group one unit. Nodes and members:
+  // chains of parts whose entities the shift maps to another part's.
+  std::vector<int> unitOf(nParts, -1);
+  {
+    std::map<std::pair<int, int>, int> groupUnit;
+    for (size_t s = 0; s < rs.strips.size(); ++s) {
+      const FaceStrip& strip = rs.strips[s];
+      auto it = groupUnit.emplace(std::make_pair(strip.patch, strip.row),
+                                  static_cast<int>(groupUnit.size())).first;
+      for (int f : strip.faces) unitOf[f] = it->second;
+      Row row;
+      row.kind = PartKind::kPanel;
+      row.layer = Layer::kTop;
+      row.patch = strip.patch;
+      row.row = strip.row;
+      row.parts = strip.faces;
+      row.closed = strip.closed && strip.faces.size() > 2;
+      model.rows.push_back(std::move(row));
+    }
+  }
+  {
+    std::map<PartKey, int> partOfKey;
+    for (int i = nP; i < nParts; ++i) partOfKey[keys[i]] = i;
+    std::vector<int> succ(nParts, -1), pred(nParts, -1);
+    for (int i = nP; i < nParts; ++i) {
+      bool ok = true;
+      for (int v : depV[i]) ok = ok && rs.vertexShifts[v];
+      for (int f : depF[i]) ok = ok && rs.faceShifts[f];
+      if (!ok) continue;
+      PartKey shifted;
+      if (!shiftKey(keys[i], rs, shifted)) continue;
+      auto it = partOfKey.find(shifted);
+      if (it == partOfKey.end() || it->second == i) continue;
+      if (model.parts[it->second].kind != model.parts[i].kind) continue;
+      succ[i] = it->second;
+      pred[it->second] = i;
+    }
+    std::vector<bool> seen(nParts, false);
+    auto emitChain = [&](int start) {
+      Row row;
+      int cur = start;
+      while (cur >= 0 && !seen[cur]) {
+        seen[cur] = true;
+        row.parts.push_back(cur);
+        cur = succ[cur];
+      }
+      row.closed = cur == start;
+      if (row.parts.size() < 2) return;
+      const Part& first = model.parts[row.parts.front()];
+      row.kind = first.kind;
+      row.layer = first.layer;
+      row.patch = first.patch;
+      row.row = first.row;
+      if (row.closed && row.parts.size() <= 2) row.closed = false;
+      const int unit = static_cast<int>(rs.strips.size() + model.rows.size()) + 1000000;
+      for (int p : row.parts) unitOf[p] = unit;
+      model.rows.push_back(std::move(row));
+    };
+    for (int i = nP; i < nParts; ++i)
+      if (!seen[i] && pred[i] < 0 && succ[i] >= 0) emitChain(i);
+    for (int i = nP; i < nParts; ++i)
+      if (!seen[i] && succ[i] >= 0) emitChain(i);
+  }
+  for (size_t r = 0; r < model.rows.size(); ++r) {
+    const Row& row = model.rows[r];
+    for (size_t k = 0; k < row.parts.size(); ++k) {
+      model.parts[row.parts[k]].rowIndex = static_cast<int>(r);
+      model.parts[row.parts[k]].position = static_cast<int>(k);
+    }
+  }
+  for (int i = 0; i < nParts; ++i) shapes[i].unit = unitOf[i];
+
+  // The exact rotation of each row about its patch's axis.
+  for (auto& row : model.rows) {
+    const RunPatch* rp = row.patch >= 0 ? input.findPatch(row.patch) : nullptr;
+    if (!rp || row.parts.size() < 2) continue;
+    row.hasRotation = true;
+    row.axisPoint = rp->patch.axisPoint * mm;
+    row.axisDir = rp->patch.axisDir;
+    const double step = rp->patch.sweep() / rp->nU;
+    const ShapeInput& s0 = shapes[row.parts[0]];
+    const ShapeInput& s1 = shapes[row.parts[1]];
+    row.stepAngle = step;
+    const double plus = residualOverOrderings(s0, s1, row.rotation(1));
+    row.stepAngle = -step;
+    const double minus = residualOverOrderings(s0, s1, row.rotation(1));
+    row.stepAngle = plus <= minus ? step : -step;
+    double worst = 0.0;
+    for (size_t k = 1; k < row.parts.size(); ++k)
+      worst = std::max(worst, residualOverOrderings(s0, shapes[row.parts[k]],
+                                                    row.rotation(static_cast<int>(k))));
+    row.rotationResidualMm = worst;
+  }
+
+  // Classification per kind.
+  CongruenceOptions co;
+  co.toleranceMm = options.toleranceMm;
+  co.allowMirror = options.allowMirror;
+  for (PartKind kind : {PartKind::kPanel, PartKind::kNode, PartKind::kBeam, PartKind::kWeb}) {
+    std::vector<int> idx;
+    std::vector<ShapeInput> kindShapes;
+    for (int i = 0; i < nParts; ++i)
+      if (model.parts[i].kind == kind) {
+        idx.push_back(i);
+        kindShapes.push_back(shapes[i]);
+      }
+    if (idx.empty()) continue;
+    const Classification cls = classifyShapes(kindShapes, co);
+    const int base = static_cast<int>(model.classes.size());
+    for (size_t c = 0; c < cls.prototypes.size(); ++c) {
+      CongruenceClass cc;
+      cc.kind = kind;
+      cc.id = std::string(partKindPrefix(kind)) + "-" + std::to_string(c + 1);
+      cc.prototypePart = idx[cls.prototypes[c]];
+      const Part& proto = model.parts[cc.prototypePart];
+      switch (kind) {
+        case PartKind::kPanel: {
+          const Panel& p = model.panels[proto.element];
+          cc.localFrame = frameOf(p.centre, p.normal,
+                                  p.surface.corners[1] - p.surface.corners[0]);
+          break;
+        }
+        case PartKind::kNode: {
+          const Node& n = model.nodes[proto.element];
+          const Vec3 x = proto.points.size() > 1 ? Vec3(proto.points[1] - n.position) : Vec3::UnitX();
+          cc.localFrame = frameOf(n.position, n.normal, x);
+          break;
+        }
+        default: {
+          const Member& m = model.members[proto.element];
+          cc.localFrame.R = m.sectionFrame;
+          cc.localFrame.t = m.ends[0];
+          break;
+        }
+      }
+      for (const auto& q : proto.points)
+        cc.prototype.push_back(cc.localFrame.R.transpose() * (q - cc.localFrame.t));
+      model.classes.push_back(std::move(cc));
+    }
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const int part = idx[k];
+      const int c = base + cls.classOf[k];
+      CongruenceClass& cc = model.classes[c];
+      const Alignment& a = cls.alignments[k];
+      ClassMember m;
+      m.part = part;
+      m.placement.R = a.placement.R * cc.localFrame.R;
+      m.placement.t = a.placement.R * cc.localFrame.t + a.placement.t;
+      m.correspondence = a.perm;
+      m.residualMm = residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm);
+      if (!(m.residualMm <= options.toleranceMm)) {
+        const Part& p = model.parts[part];
+        if (p.rowIndex >= 0) {
+          const Row& row = model.rows[p.rowIndex];
+          return Status::invalidInput(
+              name + ": row_" + std::to_string(row.patch) + "_" + std::to_string(row.row) +
+              " (" + partKindName(row.kind) + "s, " + layerName(row.layer) +
+              ") is not one congruence class: a part is " + fmt(m.residualMm) +
+              " mm from the row's shape (tolerance " + fmt(options.toleranceMm) + " mm)");
+        }
+        return Status::internal(name + ": a class member is " + fmt(m.residualMm) +
+                                " mm from its prototype");
+      }
+      cc.maxResidualMm = std::max(cc.maxResidualMm, m.residualMm);
+      model.parts[part].classIndex = c;
+      cc.members.push_back(std::move(m));
+    }
+  }
+  // Rows must each lie in one class (a unit is classified as one item; this checks it).
+  for (auto& row : model.rows) {
+    row.classIndex = model.parts[row.parts.front()].classIndex;
+    for (int p : row.parts)
+      if (model.parts[p].classIndex != row.classIndex)
+        return Status::invalidInput(name + ": row_" + std::to_string(row.patch) + "_" +
+                                    std::to_string(row.row) + " (" + partKindName(row.kind) +
+                                    "s) falls into more than one congruence class");
+  }
+  // Ids: class id and the position in the class.
+  for (auto& cc : model.classes)
+    for (size_t k = 0; k < cc.members.size(); ++k)
+      model.parts[cc.members[k].part].id = cc.id + "-" + std::to_string(k + 1);
+
+  // Dimensions of each class from its prototype.
+  for (auto& cc : model.classes) {
+    const Part& proto = model.parts[cc.prototypePart];
+    ClassDimensions& d = cc.dimensions;
+    switch (cc.kind) {
+      case PartKind::kPanel: {
+        const Panel& p = model.panels[proto.element];
+        const auto& c = p.surface.corners;
+        for (size_t i = 0; i < c.size(); ++i) d.edgeLengths.push_back((c[(i + 1) % c.size()] - c[i]).norm());
+        if (c.size() == 4) d.diagonals = {(c[2] - c[0]).norm(), (c[3] - c[1]).norm()};
+        d.area = panelArea(p);
+        d.planarityDeviation = p.planarityDeviation;
+        break;
+      }
+      case PartKind::kNode: {
+        const Node& n = model.nodes[proto.element];
+        const size_t k = proto.points.size() - 1;
+        for (size_t i = 0; i < k; ++i) {
+          const Vec3 a = (proto.points[1 + i] - n.position).normalized();
+          const Vec3 b = (proto.points[1 + (i + 1) % k] - n.position).normalized();
+          d.memberAngles.push_back(std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+          d.memberNormalAngles.push_back(std::acos(std::clamp(a.dot(n.normal), -1.0, 1.0)));
+        }
+        break;
+      }
+      default: {
+        const Member& m = model.members[proto.element];
+        d.length = m.length;
+        d.endAngles = m.endAngles;
+        d.twist = m.twist;
+        break;
+      }
+    }
+  }
+  return model;
+}
+
+}  // namespace rotpatch::fabrication
