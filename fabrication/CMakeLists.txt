@@ -2,6 +2,7 @@
 add_library(rotpatch_fabrication
   congruence.cpp
   fabricate.cpp
+  fabrication_io.cpp
   panel_surface.cpp
   parts.cpp
   quad_topology.cpp
@@ -9,6 +10,7 @@ add_library(rotpatch_fabrication
   run_input.cpp
   space_frame.cpp
   structure.cpp
+  verify.cpp
 )
 add_library(rotpatch::fabrication ALIAS rotpatch_fabrication)
 target_link_libraries(rotpatch_fabrication

@@ -41,7 +41,8 @@ Placement frameOf(const Vec3& origin, const Vec3& z, const Vec3& xHint) {
   Placement f;
   const Vec3 zz = unitOr(z, Vec3::UnitZ());
   Vec3 x = xHint - xHint.dot(zz) * zz;
-  x = unitOr(x, anyNormal(zz));
+  x = x.norm() > 1e-6 * xHint.norm() && x.norm() > 1e-300 ? Vec3(x.normalized()) : anyNormal(zz);
+  x = (x - x.dot(zz) * zz).normalized();
   f.R.col(0) = x;
   f.R.col(1) = zz.cross(x);
   f.R.col(2) = zz;
@@ -361,7 +362,12 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
         }
         case PartKind::kNode: {
           const Node& n = model.nodes[proto.element];
-          const Vec3 x = proto.points.size() > 1 ? Vec3(proto.points[1] - n.position) : Vec3::UnitX();
+          // x along the first member that is not along the normal.
+          Vec3 x = Vec3::Zero();
+          for (size_t q = 1; q < proto.points.size() && x.isZero(); ++q) {
+            const Vec3 d = (proto.points[q] - n.position).normalized();
+            if ((d - d.dot(n.normal) * n.normal).norm() > 1e-3) x = d;
+          }
           cc.localFrame = frameOf(n.position, n.normal, x);
           break;
         }

@@ -33,9 +33,10 @@ void finishMember(Member& m, double setbackMm) {
     m.endCuts[e].normal = -dir;  // towards the node, away from the body
     m.endAngles[e] = std::acos(std::clamp(std::abs(out.dot(dir)), 0.0, 1.0));
   }
-  Vec3 z = m.endNormals[0] + m.endNormals[1];
-  z -= z.dot(x) * x;
-  z = unitOr(z, anyNormal(x));
+  const Vec3 zSum = m.endNormals[0] + m.endNormals[1];
+  Vec3 z = zSum - zSum.dot(x) * x;
+  z = z.norm() > 1e-6 * std::max(1.0, zSum.norm()) ? Vec3(z.normalized()) : anyNormal(x);
+  z = (z - z.dot(x) * x).normalized();
   const Vec3 y = z.cross(x);
   m.sectionFrame.col(0) = x;
   m.sectionFrame.col(1) = y;

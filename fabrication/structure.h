@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "geometry/mesh.h"
 
 namespace rotpatch::fabrication {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fabrication/structure.h"
+#include "geometry/status.h"
 
 namespace rotpatch::fabrication {
 
@@ -38,5 +39,11 @@ VerificationReport verifyCongruence(const FabricationModel& model);
 /// negative value when the sizes differ or the rotation is not admissible.
 double checkPlacement(const std::vector<Vec3>& prototype, const std::vector<Vec3>& part,
                       const Placement& placement, bool allowMirror);
+
+/// Verifies a FABDIR written by `rotpatch fabricate`: the recorded counts in parts.json (each
+/// class's `count` against its members, `totals` per kind against the parts and against the sum
+/// of the class counts), then verifyCongruence on the model read back by loadFabrication.
+/// An unreadable or malformed directory is an error (kInvalidInput naming the file).
+Result<VerificationReport> verifyFabrication(const std::string& dir);
 
 }  // namespace rotpatch::fabrication

@@ -22,6 +22,14 @@ target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::exampl
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(fabrication_tests
+  fabrication/fabricate_test.cpp
+)
+target_link_libraries(fabrication_tests PRIVATE rotpatch::fabrication rotpatch::examples
+  rotpatch_test_support)
+rotpatch_warnings(fabrication_tests)
+gtest_discover_tests(fabrication_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(cli_tests
   cli/input_rejection_test.cpp
 )
