@@ -1,1 +1,4 @@
 # Benchmarks (make bench); never part of the tests.
+add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE rotpatch::exporters rotpatch::fabrication rotpatch::examples)
+rotpatch_warnings(bench_export)

@@ -3,8 +3,10 @@ add_executable(rotpatch
   main.cpp
   cli_common.cpp
   cmd_example.cpp
+  cmd_export.cpp
   cmd_info.cpp
+  export_options.cpp
 )
-target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::exporters rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch)

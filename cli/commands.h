@@ -10,5 +10,6 @@ int& exitCode();
 
 void registerExample(CLI::App& app);
 void registerInfo(CLI::App& app);
+void registerExport(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", globalOptions().quiet, "No progress or warnings on stderr");
   registerExample(app);
   registerInfo(app);
+  registerExport(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

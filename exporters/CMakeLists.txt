@@ -3,9 +3,16 @@
 find_package(Libnest2D REQUIRED)
 
 add_library(rotpatch_exporters
+  class_colours.cpp
+  cutting_sheets.cpp
   dxf_writer.cpp
+  export_fabrication.cpp
   flat_pattern.cpp
+  gltf_view.cpp
   nesting.cpp
+  schedule.cpp
+  step_assembly.cpp
+  step_parts.cpp
   step_writer.cpp
 )
 add_library(rotpatch::exporters ALIAS rotpatch_exporters)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <libnest2d/libnest2d.hpp>
 #include <numeric>
+#include <thread>
+#include <atomic>
 
 namespace rotpatch {
 
@@ -79,20 +81,45 @@ class Nester {
   NestingResult run() {
     NestingResult r;
     r.sheetArea = o_.sheetWidth * o_.sheetHeight;
-    std::vector<Slot> pool;
-    for (size_t si = 0; si < shapes_.size(); ++si) {
-      const int n = static_cast<int>(shapes_[si].instanceIds.size());
+    // Full-sheet patterns of the classes, independent of each other: on several threads.
+    const size_t n = shapes_.size();
+    std::vector<Pattern> patterns(n);
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t si = next++; si < n; si = next++)
+        if (prep_[si].fits) patterns[si] = repeatPattern(static_cast<int>(si));
+    };
+    const size_t threads = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    std::vector<Slot> rest;
+    for (size_t si = 0; si < n; ++si) {
+      const int count = static_cast<int>(shapes_[si].instanceIds.size());
       if (!prep_[si].fits) {
-        for (int k = 0; k < n; ++k) r.unplaced.push_back({static_cast<int>(si), k});
+        for (int k = 0; k < count; ++k) r.unplaced.push_back({static_cast<int>(si), k});
         continue;
       }
-      int next = repeatSheets(static_cast<int>(si), n, r);
-      for (int k = next; k < n; ++k) pool.push_back({static_cast<int>(si), k});
+      int instance = 0;
+      const Pattern& pt = patterns[si];
+      if (!pt.placements.empty()) {
+        const int c = static_cast<int>(pt.placements.size());
+        for (int f = 0; f < count / c; ++f) {
+          const int sheet = r.numSheets++;
+          for (NestPlacement p : pt.placements) {
+            p.sheet = sheet;
+            p.instance = instance++;
+            r.placements.push_back(p);
+          }
+        }
+      }
+      for (int k = instance; k < count; ++k) rest.push_back({static_cast<int>(si), k});
     }
-    std::stable_sort(pool.begin(), pool.end(), [&](const Slot& a, const Slot& b) {
+    std::stable_sort(rest.begin(), rest.end(), [&](const Slot& a, const Slot& b) {
       return prep_[a.shape].hullArea > prep_[b.shape].hullArea;
     });
-    mixedSheets(pool, r);
+    mixedSheets(rest, r);
     std::sort(r.placements.begin(), r.placements.end(),
               [](const NestPlacement& a, const NestPlacement& b) {
                 return std::tie(a.sheet, a.shape, a.instance) <
@@ -104,6 +131,12 @@ class Nester {
   }
 
  private:
+  /// A full sheet of one class: the placements of its copies (sheet and instance unset), or
+  /// nothing when the class is better mixed with others.
+  struct Pattern {
+    std::vector<NestPlacement> placements;
+  };
+
   void prepare() {
     const double s = o_.unitsPerMm;
     const double usableW = o_.sheetWidth - 2.0 * o_.margin;
@@ -176,11 +209,13 @@ class Nester {
     return p;
   }
 
-  /// Packs copies of one shape onto a fresh sheet; when the sheet is full, repeats it as often
-  /// as whole sheets are filled. Returns the index of the first instance left for the pool.
-  int repeatSheets(int shape, int n, NestingResult& r) {
+  /// Packs copies of one shape onto a fresh sheet. When the sheet is full, that sheet is the
+  /// class's pattern, repeated as often as whole sheets fill.
+  Pattern repeatPattern(int shape) const {
+    Pattern pt;
+    const int n = static_cast<int>(shapes_[shape].instanceIds.size());
     const int capUB = static_cast<int>(std::floor(binArea_ / inflatedArea(shape) * 1.0001));
-    if (n < 2 || n <= capUB / 2) return 0;  // less than half a sheet: the pool mixes it
+    if (n < 2 || n <= capUB / 2) return pt;  // less than half a sheet: the mixed sheets take it
     const int tries = std::min(n, std::max(capUB, 1));
     std::vector<ln::Item> items;
     items.reserve(tries);
@@ -196,19 +231,13 @@ class Nester {
       placer.clearItems();  // applies the final alignment to the items
     }
     const int c = static_cast<int>(placed.size());
-    if (c == 0) return 0;
-    if (c == n && c < capUB) return 0;  // the whole class on a sheet that is not full: mix it
-    const int full = n / c;
-    int instance = 0;
-    for (int f = 0; f < full; ++f) {
-      const int sheet = r.numSheets++;
-      for (int k : placed) r.placements.push_back(placementOf(items[k], shape, instance++, sheet));
-    }
-    return instance;
+    if (c == 0 || (c == n && c < capUB)) return pt;  // a sheet that is not full: mix it
+    for (int k : placed) pt.placements.push_back(placementOf(items[k], shape, -1, -1));
+    return pt;
   }
 
   void mixedSheets(std::vector<Slot> pool, NestingResult& r) {
-    constexpr int kMaxFailuresPerSheet = 24;
+    const int kMaxFailuresPerSheet = std::max(1, o_.maxFailuresPerSheet);
     while (!pool.empty()) {
       std::vector<ln::Item> items;
       items.reserve(pool.size());

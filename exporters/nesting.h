@@ -2,7 +2,8 @@
 // Nesting of flat parts onto rectangular stock sheets with libnest2d's no-fit-polygon placer
 // (issue 6, item 2). Congruent parts come in classes: a class with more parts than one sheet
 // holds is nested once onto a full sheet and that sheet is repeated; what remains of all classes
-// is nested together, one sheet after the other. Deterministic: no threads, fixed orders.
+// is nested together, one sheet after the other. Deterministic: classes' full sheets are nested
+// on several threads independently of each other, everything else in a fixed order.
 
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct NestingOptions {
   std::vector<double> rotationsDeg = {0.0, 90.0, 180.0, 270.0};
   /// Search effort of the placer, 0 (fast) to 1 (thorough); libnest2d's default is 0.65.
   double accuracy = 0.65;
+  /// Mixed sheets: a sheet is closed after this many classes found no room on it (fewer is
+  /// faster; more fills sheets a little better).
+  int maxFailuresPerSheet = 6;
   /// Integer units per millimetre of libnest2d's clipper backend coordinates.
   double unitsPerMm = 1000.0;
 };

@@ -1,12 +1,21 @@
 #include "exporters/step_writer.h"
 
+#include "exporters/step_assembly.h"
+#include "geometry/atomic_file.h"
+
 #include "geometry/rotational_patch.h"
 
 #include <APIHeaderSection_MakeHeader.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
-#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRep_Tool.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
+#include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
@@ -26,7 +35,6 @@
 #include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Writer.hxx>
-#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <Standard_Failure.hxx>
 #include <StepData_StepModel.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -41,20 +49,21 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
+#include <TopoDS_Shell.hxx>
+#include <gp_Circ.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 #include <gp_Ax2.hxx>
 #include <gp_Pln.hxx>
-#include <gp_Quaternion.hxx>
-#include <gp_Trsf.hxx>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <atomic>
 #include <mutex>
 #include <thread>
@@ -250,43 +259,111 @@ TopoDS_Shape halfSpaceBox(const Vec3& point, const Vec3& n, double size) {
   return BRepPrimAPI_MakeBox(ax, 2 * size, 2 * size, size).Shape();
 }
 
-TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
+/// A planar face bounded by a polygon (counter-clockwise seen from the side it faces), with
+/// optional holes (each given counter-clockwise too; they are reversed here).
+TopoDS_Face polygonFace(const std::vector<Vec3>& outer,
+                        const std::vector<std::vector<Vec3>>& holes = {}) {
+  BRepBuilderAPI_MakePolygon poly;
+  for (const Vec3& q : outer) poly.Add(pnt(q));
+  poly.Close();
+  if (!poly.IsDone()) throw ShapeError{"a degenerate polygon"};
+  BRepBuilderAPI_MakeFace mf(poly.Wire(), true);
+  if (!mf.IsDone()) throw ShapeError{"a polygon that is not planar"};
+  TopoDS_Face face = mf.Face();
+  for (const auto& h : holes) {
+    BRepBuilderAPI_MakePolygon hp;
+    for (auto it = h.rbegin(); it != h.rend(); ++it) hp.Add(pnt(*it));
+    hp.Close();
+    BRepBuilderAPI_MakeFace add(face, hp.Wire());
+    if (!add.IsDone()) throw ShapeError{"cannot cut a hole into a face"};
+    face = add.Face();
+  }
+  return face;
+}
+
+/// Sews faces into a closed shell and makes it a solid, outward oriented.
+TopoDS_Shape sewSolid(const std::vector<TopoDS_Shape>& faces, double scale) {
+  BRepBuilderAPI_Sewing sew(1e-7 * scale);
+  for (const auto& f : faces) sew.Add(f);
+  sew.Perform();
+  TopExp_Explorer ex(sew.SewedShape(), TopAbs_SHELL);
+  if (!ex.More()) throw ShapeError{"the faces do not close"};
+  const TopoDS_Shell shell = TopoDS::Shell(ex.Current());
+  ex.Next();
+  if (ex.More() || !BRep_Tool::IsClosed(shell)) throw ShapeError{"the faces do not close"};
+  BRepBuilderAPI_MakeSolid ms(shell);
+  if (!ms.IsDone()) throw ShapeError{"the faces do not close"};
+  TopoDS_Shape solid = ms.Solid();
+  BRepClass3d_SolidClassifier cls(solid);
+  cls.PerformInfinitePoint(1e-7 * scale);
+  if (cls.State() == TopAbs_IN) solid.Reverse();
+  return solid;
+}
+
+/// The section frame of a member: x from end 0 to end 1, z the frame's z made normal to x.
+void memberAxes(const StepPrototype& p, Vec3& x, Vec3& y, Vec3& z, double& L) {
   const Vec3 a = p.beamEnds[0], b = p.beamEnds[1];
-  const double L = (b - a).norm();
+  L = (b - a).norm();
   if (!(L > kTol)) throw ShapeError{"a member of zero length"};
-  const Vec3 x = (b - a) / L;
-  Vec3 z = p.beamFrame.col(2) - p.beamFrame.col(2).dot(x) * x;
+  x = (b - a) / L;
+  z = p.beamFrame.col(2) - p.beamFrame.col(2).dot(x) * x;
   if (z.norm() < 1e-9) z = x.unitOrthogonal();
   z.normalize();
-  const Vec3 y = z.cross(x);
+  y = z.cross(x);
+}
+
+TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
+  Vec3 x, y, z;
+  double L;
+  memberAxes(p, x, y, z, L);
+  const Vec3 a = p.beamEnds[0];
   const BeamSection& sec = o.beamSection;
-  const double size = sec.size();
-  const double E = std::max(L, 4.0 * size);
+  Vec3 n[2];
+  for (int e = 0; e < 2; ++e) {
+    n[e] = p.beamCuts[e].normal;
+    if (!(n[e].norm() > 0.5)) throw ShapeError{"an end cut without a normal"};
+    n[e].normalize();
+    if (std::abs(n[e].dot(x)) < 1e-6) throw ShapeError{"an end cut parallel to the member"};
+  }
+  if (sec.shape == BeamSection::Shape::kRectangular) {
+    // The four edges of the prism cut by the two end planes: eight vertices, six planar faces.
+    const double hw = 0.5 * sec.widthMm, hh = 0.5 * sec.heightMm;
+    const Vec3 off[4] = {-hw * y - hh * z, hw * y - hh * z, hw * y + hh * z, -hw * y + hh * z};
+    Vec3 P[2][4];
+    for (int k = 0; k < 4; ++k) {
+      double s[2];
+      for (int e = 0; e < 2; ++e) {
+        const Vec3 q = a + off[k];
+        s[e] = (p.beamCuts[e].point - q).dot(n[e]) / x.dot(n[e]);
+        P[e][k] = q + s[e] * x;
+      }
+      if (!(s[1] - s[0] > kTol)) throw ShapeError{"the end cuts cross inside the member"};
+    }
+    std::vector<TopoDS_Shape> faces;
+    faces.push_back(polygonFace({P[0][3], P[0][2], P[0][1], P[0][0]}));
+    faces.push_back(polygonFace({P[1][0], P[1][1], P[1][2], P[1][3]}));
+    for (int k = 0; k < 4; ++k) {
+      const int l = (k + 1) % 4;
+      faces.push_back(polygonFace({P[0][k], P[0][l], P[1][l], P[1][k]}));
+    }
+    return sewSolid(faces, L + sec.size());
+  }
+  // Circular: a cylinder cut by the two planes (one boolean with both half-space boxes).
+  const double E = std::max(L, 4.0 * sec.size());
   const Vec3 start = a - E * x;
   const double length = L + 2 * E;
-  TopoDS_Shape body;
-  if (sec.shape == BeamSection::Shape::kCircular) {
-    body = BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(start), dir(x), dir(y)), 0.5 * sec.diameterMm, length)
-               .Shape();
-  } else {
-    const double hw = 0.5 * sec.widthMm, hh = 0.5 * sec.heightMm;
-    BRepBuilderAPI_MakePolygon poly(pnt(start - hw * y - hh * z), pnt(start + hw * y - hh * z),
-                                    pnt(start + hw * y + hh * z), pnt(start - hw * y + hh * z), true);
-    BRepBuilderAPI_MakeFace f(poly.Wire(), true);
-    if (!f.IsDone()) throw ShapeError{"cannot build the member's section"};
-    body = BRepPrimAPI_MakePrism(f.Face(), vec(length * x)).Shape();
-  }
-  const double big = 2.0 * (length + size);
-  for (const auto& cut : p.beamCuts) {
-    Vec3 n = cut.normal;
-    if (!(n.norm() > 0.5)) throw ShapeError{"an end cut without a normal"};
-    n.normalize();
-    BRepAlgoAPI_Cut c(body, halfSpaceBox(cut.point, n, big));
-    if (!c.IsDone() || c.HasErrors()) throw ShapeError{"cannot cut the member's end"};
-    body = c.Shape();
-  }
-  // The cut result is a compound holding one solid.
-  TopExp_Explorer ex(body, TopAbs_SOLID);
+  TopoDS_Shape body =
+      BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(start), dir(x), dir(y)), 0.5 * sec.diameterMm, length).Shape();
+  const double big = 2.0 * (length + sec.size());
+  TopTools_ListOfShape args, tools;
+  args.Append(body);
+  for (int e = 0; e < 2; ++e) tools.Append(halfSpaceBox(p.beamCuts[e].point, n[e], big));
+  BRepAlgoAPI_Cut cut;
+  cut.SetArguments(args);
+  cut.SetTools(tools);
+  cut.Build();
+  if (!cut.IsDone() || cut.HasErrors()) throw ShapeError{"cannot cut the member's ends"};
+  TopExp_Explorer ex(cut.Shape(), TopAbs_SOLID);
   if (!ex.More()) throw ShapeError{"the end cuts leave nothing of the member"};
   TopoDS_Shape solid = ex.Current();
   ex.Next();
@@ -294,42 +371,126 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
   return solid;
 }
 
+/// A convex polyhedron {x : n_k . (x - c) <= h}: per plane its face polygon (counter-clockwise
+/// seen from outside), empty for planes that touch it in less than a face. Throws ShapeError when
+/// it is unbounded or degenerate.
+std::vector<std::vector<Vec3>> convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals,
+                                                double h) {
+  const size_t P = normals.size();
+  const double eps = 1e-9 * h;
+  std::vector<Vec3> verts;
+  for (size_t i = 0; i < P; ++i)
+    for (size_t j = i + 1; j < P; ++j)
+      for (size_t k = j + 1; k < P; ++k) {
+        Mat3 A;
+        A.row(0) = normals[i];
+        A.row(1) = normals[j];
+        A.row(2) = normals[k];
+        if (std::abs(A.determinant()) < 1e-9) continue;
+        const Vec3 x = A.inverse() * Vec3(h, h, h);
+        bool inside = true;
+        for (size_t q = 0; q < P && inside; ++q) inside = normals[q].dot(x) <= h + eps;
+        if (!inside) continue;
+        if (x.norm() > 100.0 * h) throw ShapeError{"the node's hub is unbounded"};
+        bool known = false;
+        for (const Vec3& v : verts) known = known || (v - x).norm() <= 1e3 * eps;
+        if (!known) verts.push_back(x);
+      }
+  std::vector<std::vector<Vec3>> faces(P);
+  int count = 0;
+  for (size_t q = 0; q < P; ++q) {
+    std::vector<Vec3> on;
+    for (const Vec3& v : verts)
+      if (std::abs(normals[q].dot(v) - h) <= 1e3 * eps) on.push_back(v);
+    if (on.size() < 3) continue;
+    Vec3 m = Vec3::Zero();
+    for (const Vec3& v : on) m += v;
+    m /= static_cast<double>(on.size());
+    const Vec3 u = normals[q].unitOrthogonal(), w = normals[q].cross(u);
+    std::vector<std::pair<double, Vec3>> order;
+    for (const Vec3& v : on) order.push_back({std::atan2((v - m).dot(w), (v - m).dot(u)), v});
+    std::sort(order.begin(), order.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    for (const auto& ov : order) faces[q].push_back(c + ov.second);
+    ++count;
+  }
+  if (count < 4) throw ShapeError{"the node's hub is degenerate"};
+  return faces;
+}
+
 TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
   const BeamSection& sec = o.beamSection;
   const double size = sec.size();
-  const double R = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * size + 10.0;
-  const double stub = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * R;
+  const Vec3 c = p.nodePosition;
   Vec3 n = p.nodeNormal.normalized();
   if (!n.allFinite()) throw ShapeError{"a node without a normal"};
-  // A spherical hub (its intersections with radial stubs are circles: fast, exact booleans).
-  TopoDS_Shape hub =
-      BRepPrimAPI_MakeSphere(gp_Ax2(pnt(p.nodePosition), dir(n), dir(n.unitOrthogonal())), R).Shape();
-  if (p.nodeDirections.empty()) return hub;
-  const double stubRadius = 0.25 * (sec.shape == BeamSection::Shape::kCircular
-                                        ? sec.diameterMm
-                                        : std::min(sec.widthMm, sec.heightMm)) +
-                            0.25 * std::min(size, R);
-  TopTools_ListOfShape args, tools;
-  args.Append(hub);
+  std::vector<Vec3> dirs;
   for (const Vec3& d : p.nodeDirections) {
     if (!(d.norm() > 0.5)) throw ShapeError{"a node member without a direction"};
-    const Vec3 u = d.normalized();
-    // From inside the hub (half its radius) to `stub` beyond its surface.
-    tools.Append(BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(p.nodePosition + 0.5 * R * u), dir(u),
-                                                 dir(u.unitOrthogonal())),
-                                          stubRadius, 0.5 * R + stub)
-                     .Shape());
+    dirs.push_back(d.normalized());
   }
-  BRepAlgoAPI_Fuse fuse;
-  fuse.SetArguments(args);
-  fuse.SetTools(tools);
-  fuse.Build();
-  if (!fuse.IsDone() || fuse.HasErrors()) throw ShapeError{"cannot fuse the node's stubs"};
-  ShapeUpgrade_UnifySameDomain unify(fuse.Shape(), true, true, false);
-  unify.Build();
-  TopExp_Explorer ex(unify.Shape(), TopAbs_SOLID);
-  if (!ex.More()) throw ShapeError{"the node has no solid"};
-  return ex.Current();
+  // The hub: a convex polyhedron with one facet normal to each member at distance h, closed by
+  // facets along +-n and two tangent directions where no member is near. h is large enough for
+  // each member's section to fit inside its facet.
+  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  constexpr double kClose = 0.7;  // radians: closing facets nearer a member are left out
+  std::vector<Vec3> normals = dirs;
+  for (const Vec3& q : {e1, Vec3(-e1), e2, Vec3(-e2), n, Vec3(-n)}) {
+    bool near = false;
+    for (const Vec3& d : dirs) near = near || std::acos(std::clamp(q.dot(d), -1.0, 1.0)) < kClose;
+    if (!near) normals.push_back(q);
+  }
+  double minAngle = 3.14159265358979323846;
+  for (size_t i = 0; i < dirs.size(); ++i)
+    for (size_t k = 0; k < normals.size(); ++k)
+      if (k != i) minAngle = std::min(minAngle, std::acos(std::clamp(dirs[i].dot(normals[k]), -1.0, 1.0)));
+  if (minAngle < 1e-2) throw ShapeError{"two members of the node point the same way"};
+  // Round stubs of half the section's smaller extent, thinner where members are close so that
+  // each fits on its facet (a facet reaches h tan(angle / 2) from its centre towards a neighbour's).
+  const double rho = 0.5 * (sec.shape == BeamSection::Shape::kCircular
+                                ? sec.diameterMm
+                                : std::min(sec.widthMm, sec.heightMm));
+  const double h = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * size + 10.0;
+  const double stub = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * h;
+  const double scale = std::min(0.5, 0.98 * h * std::tan(0.5 * minAngle) / rho);
+  if (scale < 0.02) throw ShapeError{"two members of the node are too close for stubs"};
+  const auto hub = convexPolyhedron(c, normals, h);
+  // Faces: the hub's, those under a stub with the stub's footprint cut out, and the stubs'.
+  std::vector<TopoDS_Shape> faces;
+  for (size_t q = dirs.size(); q < normals.size(); ++q)
+    if (!hub[q].empty()) faces.push_back(polygonFace(hub[q]));
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    const Vec3 d = dirs[k];
+    if (hub[k].empty()) throw ShapeError{"a member's facet is missing from the hub"};
+    const Vec3 base = c + h * d;
+    Vec3 z = n - n.dot(d) * d;
+    if (z.norm() < 1e-6) z = d.unitOrthogonal();
+    z.normalize();
+    const Vec3 y = z.cross(d);
+    // A round stub (a spigot) of half the section's smaller extent.
+    const double r = 0.5 * scale * (sec.shape == BeamSection::Shape::kCircular
+                                        ? sec.diameterMm
+                                        : std::min(sec.widthMm, sec.heightMm));
+    BRepBuilderAPI_MakePolygon outer;
+    for (const Vec3& q : hub[k]) outer.Add(pnt(q));
+    outer.Close();
+    BRepBuilderAPI_MakeFace f(outer.Wire(), true);
+    const gp_Ax2 ax(pnt(base), dir(d), dir(y));
+    TopoDS_Edge circle = BRepBuilderAPI_MakeEdge(gp_Circ(ax, r)).Edge();
+    TopoDS_Wire hole = BRepBuilderAPI_MakeWire(circle).Wire();
+    hole.Reverse();
+    BRepBuilderAPI_MakeFace withHole(f.Face(), hole);
+    if (!withHole.IsDone()) throw ShapeError{"cannot cut a stub's footprint into the hub"};
+    faces.push_back(withHole.Face());
+    TopoDS_Shape cyl = BRepPrimAPI_MakeCylinder(ax, r, stub).Shape();
+    for (TopExp_Explorer ex(cyl, TopAbs_FACE); ex.More(); ex.Next()) {
+      // Keep the side and the far cap; the near cap is the footprint.
+      BRepAdaptor_Surface sa(TopoDS::Face(ex.Current()));
+      if (sa.GetType() == GeomAbs_Plane && sa.Plane().Location().Distance(pnt(base)) < 1e-6 * h)
+        continue;
+      faces.push_back(ex.Current());
+    }
+  }
+  return sewSolid(faces, h + stub);
 }
 
 TopoDS_Shape buildShape(const StepPrototype& p, const StepOptions& o) {
@@ -349,17 +510,6 @@ TopoDS_Shape buildShape(const StepPrototype& p, const StepOptions& o) {
   if (o.checkShapes && !BRepCheck_Analyzer(s).IsValid())
     throw ShapeError{"the shape fails BRepCheck"};
   return s;
-}
-
-gp_Trsf toTrsf(const fabrication::Placement& pl) {
-  // Nearest rotation (the placement may carry round-off), then the translation.
-  Eigen::JacobiSVD<Mat3> svd(pl.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 R = svd.matrixU() * svd.matrixV().transpose();
-  gp_Mat m(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
-  gp_Trsf t;
-  t.SetRotation(gp_Quaternion(m));
-  t.SetTranslationPart(vec(pl.t));
-  return t;
 }
 
 Quantity_Color colour(const std::array<double, 3>& c) {
@@ -422,7 +572,9 @@ Status writeDocument(const Handle(TDocStd_Document)& doc, const std::string& pat
   Interface_Static::SetCVal("write.step.schema", o.schema == StepSchema::kAP242 ? "AP242DIS" : "AP214IS");
   Interface_Static::SetCVal("write.step.unit", "MM");
   Interface_Static::SetIVal("write.step.assembly", 1);
-  Interface_Static::SetIVal("write.surfacecurve.mode", 1);
+  // No 2D curves on the surfaces (pcurves): readers recompute them, and they are most of the
+  // bytes of curved prototypes.
+  Interface_Static::SetIVal("write.surfacecurve.mode", 0);
   STEPCAFControl_Writer writer;
   writer.SetNameMode(true);
   writer.SetColorMode(true);
@@ -520,31 +672,52 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
   std::string where = assemblyPath;
   try {
     const std::vector<TopoDS_Shape> built = buildAll(prototypes, options);
+    const bool assemble = !assemblyPath.empty() && !prototypes.empty();
+    std::vector<std::string> texts(assemble ? prototypes.size() : 0);
     for (size_t i = 0; i < prototypes.size(); ++i) {
-      if (prototypePaths[i].empty()) continue;
-      where = prototypePaths[i];
+      if (prototypePaths[i].empty() && !assemble) continue;
+      const std::string path =
+          prototypePaths[i].empty() ? assemblyPath + ".prototype." + std::to_string(i) : prototypePaths[i];
+      where = path;
       Handle(TDocStd_Document) doc = newDocument();
       addPrototype(doc, prototypes[i], built[i]);
-      Status st = writeDocument(doc, prototypePaths[i], prototypes[i].name, options);
+      Status st = writeDocument(doc, path, prototypes[i].name, options);
       doc->Close();
       ROTPATCH_RETURN_IF_ERROR(st);
+      if (assemble) {
+        std::ifstream in(path, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        texts[i] = text.str();
+        if (prototypePaths[i].empty()) std::remove(path.c_str());
+        if (texts[i].empty()) return Status::io(path + ": cannot be read back");
+      }
     }
     if (assemblyPath.empty()) return Status::ok();
     where = assemblyPath;
+    if (assemble) {
+      std::vector<StepAssemblyInstance> parts;
+      parts.reserve(instances.size());
+      for (const StepInstance& in : instances) {
+        StepAssemblyInstance a;
+        a.prototype = in.prototype;
+        a.name = in.name;
+        Eigen::JacobiSVD<Mat3> svd(in.placement.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        a.R = svd.matrixU() * svd.matrixV().transpose();
+        a.t = in.placement.t;
+        parts.push_back(std::move(a));
+      }
+      auto text = assembleStepText(texts, assemblyName, parts);
+      if (!text) return Status::internal(assemblyPath + ": " + text.status().message());
+      return writeFileAtomically(assemblyPath, [&](std::ostream& o) {
+        return static_cast<bool>(o.write(text->data(), static_cast<std::streamsize>(text->size())));
+      }, true);
+    }
+    // No prototype: an empty assembly through XCAF.
     Handle(TDocStd_Document) doc = newDocument();
     Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-    shapes->SetAutoNaming(false);
-    std::vector<TDF_Label> labels;
-    for (size_t i = 0; i < prototypes.size(); ++i)
-      labels.push_back(addPrototype(doc, prototypes[i], built[i]));
     TDF_Label assembly = shapes->NewShape();
     TDataStd_Name::Set(assembly, TCollection_ExtendedString(assemblyName.c_str()));
-    for (const StepInstance& in : instances) {
-      TDF_Label c = shapes->AddComponent(assembly, labels[in.prototype],
-                                         TopLoc_Location(toTrsf(in.placement)));
-      TDataStd_Name::Set(c, TCollection_ExtendedString(in.name.c_str()));
-    }
-    shapes->UpdateAssemblies();
     Status st = writeDocument(doc, assemblyPath, assemblyName, options);
     doc->Close();
     return st;

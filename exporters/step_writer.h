@@ -40,8 +40,10 @@ struct StepOptions {
   /// toward the back (against the front normal).
   double panelThicknessMm = 0.0;
   BeamSection beamSection;
-  /// Node hubs: a sphere of this radius (0: 0.75 of the section size plus 10 mm) with a round
-  /// stub along each member reaching this far beyond the sphere (0: half the hub radius).
+  /// Node hubs: a convex polyhedron with a facet normal to each member at this distance from
+  /// the node (0: 0.75 of the section size plus 10 mm), with a round stub on each facet, its
+  /// diameter half the section's smaller extent (less where members are close), this long (0:
+  /// half that distance).
   double hubRadiusMm = 0.0;
   double stubLengthMm = 0.0;
   /// Check every shape with BRepCheck before writing (an invalid shape is an error).

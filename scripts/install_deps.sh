@@ -11,7 +11,7 @@ packages=(
   libocct-ocaf-dev libocct-data-exchange-dev libocct-visualization-dev
   libceres-dev libgtest-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libnest2d-dev libpolyclipping-dev libnlopt-cxx-dev
-  libcairo2-dev
+  libcairo2-dev libtinygltf-dev
   python3 python3-ezdxf
 )
 if [[ "${1:-}" == "--with-browser" ]]; then

@@ -264,13 +264,55 @@ TEST(StepWriter, NodesAreHubsWithStubs) {
   ASSERT_EQ(f.products.size(), 1u);
   EXPECT_TRUE(testing::validShape(f.products[0].shape));
   const double R = 0.75 * o.beamSection.size() + 10.0;
-  const double hub = 4.0 / 3.0 * kPi * R * R * R;
-  EXPECT_GT(volume(f.products[0].shape), hub * 1.01);
-  // The stubs reach R + R/2 from the node along each member.
+  // At least the round stubs (diameter half the section's width, R / 2 long) and the hub's
+  // inscribed ball.
+  const double stubs = 4 * kPi * std::pow(0.25 * o.beamSection.widthMm, 2) * 0.5 * R;
+  EXPECT_GT(volume(f.products[0].shape), stubs + 4.0 / 3.0 * kPi * R * R * R);
+  // The stubs stand on facets R from the node and reach R / 2 beyond.
   const auto v = vertices(f.products[0].shape);
-  double reach = 0;
-  for (const Vec3& p : v) reach = std::max(reach, (p - n.nodePosition).dot(n.nodeDirections[0]));
-  EXPECT_NEAR(reach, 1.5 * R, 1e-6 * R);
+  std::vector<double> reach;
+  for (const Vec3& d : n.nodeDirections) {
+    double r = 0;
+    for (const Vec3& p : v) r = std::max(r, (p - n.nodePosition).dot(d));
+    reach.push_back(r);
+  }
+  for (double r : reach) EXPECT_NEAR(r, 1.5 * R, 1e-6 * R);
+}
+
+TEST(StepWriter, NodesOfManyShapesAreValidSolids) {
+  // Random member stars (interior and one-sided, as at a boundary), both sections.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 1.0);
+  TempDir dir;
+  int tested = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    StepPrototype node;
+    node.name = "N-" + std::to_string(trial);
+    node.kind = StepShapeKind::kNode;
+    node.nodePosition = Vec3(N(rng), N(rng), N(rng)) * 100;
+    node.nodeNormal = Vec3(N(rng), N(rng), N(rng)).normalized();
+    const int members = 2 + trial % 7;
+    while (static_cast<int>(node.nodeDirections.size()) < members) {
+      Vec3 d(N(rng), N(rng), N(rng));
+      d.normalize();
+      if (trial % 3 == 0 && d.dot(node.nodeNormal) > 0) d = -d;  // all on one side
+      bool apart = true;
+      for (const Vec3& q : node.nodeDirections) apart = apart && q.dot(d) < std::cos(0.45);
+      if (apart) node.nodeDirections.push_back(d);
+    }
+    StepOptions o;
+    if (trial % 2) o.beamSection = parseBeamSection("circle:80").value();
+    SCOPED_TRACE(node.name + (trial % 2 ? " circular" : " rectangular"));
+    auto f = writeAndRead(dir, node.name + ".step", node, o);
+    ASSERT_EQ(f.products.size(), 1u);
+    EXPECT_TRUE(testing::validShape(f.products[0].shape));
+    int solids = 0;
+    for (TopExp_Explorer ex(f.products[0].shape, TopAbs_SOLID); ex.More(); ex.Next()) ++solids;
+    EXPECT_EQ(solids, 1);
+    EXPECT_GT(volume(f.products[0].shape), 0.0);
+    ++tested;
+  }
+  EXPECT_EQ(tested, 12);
 }
 
 TEST(StepWriter, AssemblyPlacesOnePrototypePerClass) {

@@ -1,0 +1,130 @@
+// Benchmark of `rotpatch export` (issue 6, item 7): a C1 canopy of three exact rotational
+// patches (examples/generators/c1_sweep.h) scaled to metres so that about 3,500 panels of about
+// 1 m come out, with a square-on-square double-layer frame. Prints the input size, the median of
+// several export runs (load FABDIR + STEP + DXF with nesting + view + schedules) with the stage
+// times, and the sizes of the files. Targets: under 20 s, assembly.step under 20 MB.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include <unistd.h>
+
+#include "examples/generators/c1_sweep.h"
+#include "exporters/export_fabrication.h"
+#include "fabrication/fabricate.h"
+#include "fabrication/fabrication_io.h"
+#include "fabrication/run_input.h"
+
+namespace fs = std::filesystem;
+using namespace rotpatch;
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+long long directoryBytes(const fs::path& p) {
+  long long n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(p))
+    if (e.is_regular_file()) n += static_cast<long long>(e.file_size());
+  return n;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const double scale = 5.4;     // canopy of about 95 m x 38 m (profile length)
+  const int rows = 35;          // faces along the profile
+  const int columns = 100;      // faces along the three arcs together
+  const examples::C1Sweep sweep = examples::c1Canopy();
+  double total = 0;
+  for (double l : sweep.arcLengths) total += l;
+  std::vector<fabrication::RunPatch> patches;
+  for (size_t i = 0; i < sweep.patches.size(); ++i) {
+    fabrication::RunPatch rp;
+    rp.id = static_cast<int>(i);
+    rp.patch = sweep.patches[i];
+    rp.nU = std::max(1, static_cast<int>(std::lround(columns * sweep.arcLengths[i] / total)));
+    rp.nV = rows;
+    patches.push_back(rp);
+  }
+  PolygonSoup soup = fabrication::tessellatePatches(patches, 1e-9);
+  auto input = fabrication::makeFabricationInput(soup, patches, "c1canopy");
+  if (!input) {
+    std::fprintf(stderr, "bench_export: %s\n", input.status().message().c_str());
+    return 1;
+  }
+  fabrication::FabricationOptions fo;
+  fo.units = "m";
+  fo.scale = scale;
+  fo.frame = fabrication::FrameType::kSquare;
+  fo.depthMm = 1500.0;
+  fo.panels = fabrication::PanelType::kRotational;
+  auto t0 = std::chrono::steady_clock::now();
+  auto model = fabrication::fabricate(input.value(), fo);
+  const double fabricateSeconds = since(t0);
+  if (!model) {
+    std::fprintf(stderr, "bench_export: %s\n", model.status().message().c_str());
+    return 1;
+  }
+  const fs::path base = fs::temp_directory_path() / ("rotpatch_bench_export_" + std::to_string(::getpid()));
+  fs::create_directories(base);
+  const fs::path fab = base / "fab";
+  Status st = fabrication::writeFabrication(fab.string(), model.value());
+  if (!st) {
+    std::fprintf(stderr, "bench_export: %s\n", st.message().c_str());
+    return 1;
+  }
+  const auto& m = model.value();
+  using fabrication::PartKind;
+  std::printf("input: c1 canopy, %zu patches, %d panels, %d nodes, %d beams, %d webs (%zu parts); "
+              "classes: %d panel, %d node, %d beam, %d web; fabricate %.2f s\n",
+              patches.size(), m.count(PartKind::kPanel), m.count(PartKind::kNode),
+              m.count(PartKind::kBeam), m.count(PartKind::kWeb), m.parts.size(),
+              m.classCount(PartKind::kPanel), m.classCount(PartKind::kNode),
+              m.classCount(PartKind::kBeam), m.classCount(PartKind::kWeb), fabricateSeconds);
+  std::vector<double> times, stepT, dxfT, viewT, schedT;
+  ExportReport last;
+  for (int r = 0; r < runs; ++r) {
+    t0 = std::chrono::steady_clock::now();
+    auto report = exportFabricationDirectory(fab.string());
+    const double dt = since(t0);
+    if (!report) {
+      std::fprintf(stderr, "bench_export: %s\n", report.status().message().c_str());
+      return 1;
+    }
+    times.push_back(dt);
+    stepT.push_back(report->stepSeconds);
+    dxfT.push_back(report->dxfSeconds);
+    viewT.push_back(report->viewSeconds);
+    schedT.push_back(report->scheduleSeconds);
+    last = report.value();
+    std::printf("  run %d: %.2f s\n", r + 1, dt);
+  }
+  std::printf("export (load + STEP + DXF + view + schedules), median of %d: %.2f s (target < 20 s)\n",
+              runs, median(times));
+  std::printf("  stages (median): STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n",
+              median(stepT), median(dxfT), median(viewT), median(schedT));
+  std::printf("  STEP: %d prototypes, %d instances; assembly.step %.2f MB (target < 20 MB), "
+              "step/ %.2f MB\n",
+              last.stepPrototypes, last.stepInstances, fs::file_size(fab / "assembly.step") / 1e6,
+              directoryBytes(fab / "step") / 1e6);
+  std::printf("  sheets: %d of %.0f x %.0f mm, yield %.1f %%, %zu unplaced; sheets/ %.2f MB; "
+              "assembly.glb %.2f MB\n",
+              last.totals.sheets, 3000.0, 1500.0, 100 * last.totals.sheetYield,
+              last.totals.unplacedParts.size(), directoryBytes(fab / "sheets") / 1e6,
+              fs::file_size(fab / "assembly.glb") / 1e6);
+  std::error_code ec;
+  fs::remove_all(base, ec);
+  return 0;
+}

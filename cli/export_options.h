@@ -1,0 +1,38 @@
+#pragma once
+// The options of `rotpatch export`, shared with `rotpatch run --fabricate`: one call adds them to
+// a subcommand, one call turns them into ExportOptions.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "exporters/export_fabrication.h"
+
+namespace rotpatch::cli {
+
+/// The flags as typed.
+struct ExportFlags {
+  bool step = false;
+  bool dxf = false;
+  std::string sheet = "3000x1500";
+  double spacing = 10.0;
+  double margin = 10.0;
+  std::string material = "aluminium";
+  double thickness = 3.0;
+  bool ap242 = false;
+  std::string beamSection = "rect:60x120";
+  double panelThickness = 0.0;
+};
+
+/// Adds --step, --dxf, --sheet, --spacing, --margin, --material, --thickness, --ap242,
+/// --beam-section and --panel-thickness to `cmd`.
+void addExportFlags(CLI::App* cmd, ExportFlags& flags);
+
+/// The ExportOptions of the flags (with neither --step nor --dxf: everything), or the one-line
+/// error naming the bad flag (kInvalidInput).
+Result<ExportOptions> exportOptionsFromFlags(const ExportFlags& flags);
+
+/// Prints the summary of an export (files, classes, sheets, yield, times) on stdout.
+void printExportReport(const std::string& dir, const ExportReport& report);
+
+}  // namespace rotpatch::cli

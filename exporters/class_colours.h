@@ -1,0 +1,20 @@
+#pragma once
+// One colour per congruence class, as in the paper's Figure 1: every row class of panels its
+// own hue, transition panels white; members and nodes in muted hues of their own.
+
+#include <array>
+#include <vector>
+
+#include "fabrication/structure.h"
+
+namespace rotpatch {
+
+/// sRGB colours in [0, 1], one per class of model.classes (same order). Deterministic: the
+/// k-th class of a kind gets the k-th colour of that kind's sequence (golden-ratio hues).
+/// Panel classes whose parts are all transition faces are white when the model has rows.
+std::vector<std::array<double, 3>> classColours(const fabrication::FabricationModel& model);
+
+/// sRGB of a hue in [0, 1) at the given saturation and value (HSV).
+std::array<double, 3> hsvToSrgb(double hue, double saturation, double value);
+
+}  // namespace rotpatch

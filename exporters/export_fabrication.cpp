@@ -1,0 +1,197 @@
+#include "exporters/export_fabrication.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "exporters/class_colours.h"
+#include "exporters/step_parts.h"
+#include "fabrication/fabrication_io.h"
+#include "geometry/atomic_file.h"
+
+namespace rotpatch {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Status writeText(const std::string& path, const std::string& text) {
+  return writeFileAtomically(path, [&](std::ostream& o) { return static_cast<bool>(o << text); });
+}
+
+/// File names of class ids: letters, digits, '-' and '_' kept.
+std::string fileName(const std::string& id) {
+  std::string s;
+  for (char c : id) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return s;
+}
+
+/// A staging directory inside fabDir, removed unless committed.
+class Staging {
+ public:
+  explicit Staging(const std::string& fabDir) : fabDir_(fabDir) {
+    dir_ = (fs::path(fabDir) / (".export-" + std::to_string(::getpid()))).string();
+  }
+  ~Staging() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  Status create() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    return makeDirectories(dir_);
+  }
+  std::string path(const std::string& rel) const { return (fs::path(dir_) / rel).string(); }
+  /// Moves the staged files into fabDir: step/ and sheets/ replace the old directories when
+  /// new ones were written.
+  Status commit(const std::vector<std::string>& files) {
+    std::error_code ec;
+    for (const char* sub : {"step", "sheets"}) {
+      if (!fs::exists(fs::path(dir_) / sub)) continue;
+      const fs::path target = fs::path(fabDir_) / sub;
+      fs::remove_all(target, ec);
+      fs::rename(fs::path(dir_) / sub, target, ec);
+      if (ec) return Status::io(target.string() + ": cannot be written (" + ec.message() + ")");
+    }
+    for (const auto& f : files) {
+      if (f.rfind("step/", 0) == 0 || f.rfind("sheets/", 0) == 0) continue;
+      fs::rename(fs::path(dir_) / f, fs::path(fabDir_) / f, ec);
+      if (ec) return Status::io((fs::path(fabDir_) / f).string() + ": cannot be written (" + ec.message() + ")");
+    }
+    return Status::ok();
+  }
+
+ private:
+  std::string fabDir_, dir_;
+};
+
+}  // namespace
+
+Status validateExportOptions(const ExportOptions& o) {
+  const auto& n = o.sheets.nesting;
+  auto finitePositive = [](double x) { return std::isfinite(x) && x > 0; };
+  if (!finitePositive(n.sheetWidth) || !finitePositive(n.sheetHeight))
+    return Status::invalidInput("--sheet: width and height must be positive millimetres");
+  if (!std::isfinite(n.spacing) || n.spacing < 0)
+    return Status::invalidInput("--spacing: must be a non-negative number of millimetres");
+  if (!std::isfinite(n.margin) || n.margin < 0 || 2 * n.margin >= std::min(n.sheetWidth, n.sheetHeight))
+    return Status::invalidInput("--margin: leaves no usable area on the sheet");
+  if (!std::isfinite(o.sheets.thicknessMm) || o.sheets.thicknessMm < 0)
+    return Status::invalidInput("--thickness: must be a non-negative number of millimetres");
+  if (!std::isfinite(o.stepOptions.panelThicknessMm) || o.stepOptions.panelThicknessMm < 0)
+    return Status::invalidInput("--panel-thickness: must be a non-negative number of millimetres");
+  const auto& s = o.stepOptions.beamSection;
+  if (!finitePositive(s.widthMm) || !finitePositive(s.heightMm) || !finitePositive(s.diameterMm))
+    return Status::invalidInput("--beam-section: dimensions must be positive millimetres");
+  return Status::ok();
+}
+
+Result<ExportReport> exportFabrication(const fabrication::FabricationModel& model,
+                                       const std::string& fabDir, const ExportOptions& options) {
+  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
+  if (!fs::is_directory(fabDir)) return Status::invalidInput(fabDir + ": not a directory");
+  ExportReport report;
+  Staging staging(fabDir);
+  ROTPATCH_RETURN_IF_ERROR(staging.create());
+  const auto colours = classColours(model);
+
+  if (options.step) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto parts = stepParts(model, colours);
+    if (!parts) return parts.status();
+    ROTPATCH_RETURN_IF_ERROR(makeDirectories(staging.path("step")));
+    std::vector<std::string> paths;
+    for (const auto& p : parts->prototypes) {
+      const std::string rel = "step/" + fileName(p.name) + ".step";
+      paths.push_back(staging.path(rel));
+      report.files.push_back(rel);
+    }
+    ROTPATCH_RETURN_IF_ERROR(writeStepFiles(parts->prototypes, paths, staging.path("assembly.step"),
+                                            "rotpatch structure", parts->instances,
+                                            options.stepOptions));
+    report.files.push_back("assembly.step");
+    report.stepPrototypes = static_cast<int>(parts->prototypes.size());
+    report.stepInstances = static_cast<int>(parts->instances.size());
+    std::error_code ec;
+    report.assemblyStepBytes = static_cast<long long>(fs::file_size(staging.path("assembly.step"), ec));
+    report.stepSeconds = since(t0);
+  }
+
+  CuttingPlan plan;
+  bool havePlan = false;
+  if (options.dxf) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto planned = planCuttingSheets(model, options.sheets);
+    if (!planned) return planned.status();
+    plan = std::move(planned.value());
+    havePlan = true;
+    ROTPATCH_RETURN_IF_ERROR(makeDirectories(staging.path("sheets")));
+    for (int s = 0; s < plan.nesting.numSheets; ++s) {
+      const std::string rel = "sheets/panels_" + std::to_string(s + 1) + ".dxf";
+      ROTPATCH_RETURN_IF_ERROR(panelSheetDxf(model, plan, s, options.sheets).write(staging.path(rel)));
+      report.files.push_back(rel);
+    }
+    ROTPATCH_RETURN_IF_ERROR(beamsDxf(model, options.stepOptions.beamSection).write(staging.path("sheets/beams.dxf")));
+    report.files.push_back("sheets/beams.dxf");
+    ROTPATCH_RETURN_IF_ERROR(nodesDxf(model).write(staging.path("sheets/nodes.dxf")));
+    report.files.push_back("sheets/nodes.dxf");
+    report.dxfSeconds = since(t0);
+  }
+
+  if (options.view) {
+    const auto t0 = std::chrono::steady_clock::now();
+    GltfViewOptions v;
+    v.section = options.stepOptions.beamSection;
+    v.hubRadiusMm = options.stepOptions.hubRadiusMm;
+    ROTPATCH_RETURN_IF_ERROR(writeAssemblyGlb(staging.path("assembly.glb"), model, colours, v));
+    report.files.push_back("assembly.glb");
+    report.viewSeconds = since(t0);
+  }
+
+  ScheduleInput in;
+  in.model = &model;
+  in.plan = havePlan ? &plan : nullptr;
+  in.sheets = options.sheets;
+  in.section = options.stepOptions.beamSection;
+  report.totals = scheduleTotals(in);
+  if (options.schedules) {
+    const auto t0 = std::chrono::steady_clock::now();
+    in.files = report.files;
+    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md"}) in.files.push_back(f);
+    auto csv = scheduleCsvWithQuantities(in, fabrication::scheduleCsv(model));
+    if (!csv) return csv.status();
+    ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.csv"), csv.value()));
+    ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.json"), scheduleJson(in)));
+    ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.md"), scheduleMarkdown(in)));
+    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md"}) report.files.push_back(f);
+    report.scheduleSeconds = since(t0);
+  }
+  ROTPATCH_RETURN_IF_ERROR(staging.commit(report.files));
+  return report;
+}
+
+Result<ExportReport> exportFabricationDirectory(const std::string& fabDir, const ExportOptions& options) {
+  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
+  auto model = fabrication::loadFabrication(fabDir);
+  if (!model) return model.status();
+  return exportFabrication(model.value(), fabDir, options);
+}
+
+Result<ExportReport> fabricateAndExport(const std::string& input, const std::string& outDir,
+                                        const fabrication::FabricationOptions& fabricationOptions,
+                                        const ExportOptions& exportOptions) {
+  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(exportOptions));
+  auto in = fabrication::readFabricationInput(input);
+  if (!in) return in.status();
+  auto model = fabrication::fabricate(in.value(), fabricationOptions);
+  if (!model) return model.status();
+  ROTPATCH_RETURN_IF_ERROR(fabrication::writeFabrication(outDir, model.value()));
+  return exportFabrication(model.value(), outDir, exportOptions);
+}
+
+}  // namespace rotpatch

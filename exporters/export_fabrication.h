@@ -1,0 +1,64 @@
+#pragma once
+// `rotpatch export FABDIR` (issue 6, item 5): everything that leaves the office, from a
+// fabrication model. Writes FABDIR/step/<class>.step, FABDIR/assembly.step,
+// FABDIR/sheets/panels_<i>.dxf, FABDIR/sheets/beams.dxf, FABDIR/sheets/nodes.dxf,
+// FABDIR/assembly.glb and FABDIR/schedule.{csv,json,md}. All or nothing: outputs are written
+// into a staging directory and moved into place only when every one of them succeeded.
+
+#include <string>
+#include <vector>
+
+#include "exporters/cutting_sheets.h"
+#include "exporters/gltf_view.h"
+#include "exporters/schedule.h"
+#include "exporters/step_writer.h"
+#include "fabrication/fabricate.h"
+#include "fabrication/structure.h"
+
+namespace rotpatch {
+
+/// Which outputs and how. With neither `step` nor `dxf` asked for, everything is written.
+struct ExportOptions {
+  bool step = true;       ///< step/<class>.step and assembly.step (--step)
+  bool dxf = true;        ///< sheets/*.dxf (--dxf)
+  bool view = true;       ///< assembly.glb
+  bool schedules = true;  ///< schedule.csv, schedule.json, schedule.md
+  CuttingSheetOptions sheets;  ///< --sheet, --spacing, --material, --thickness
+  StepOptions stepOptions;     ///< --ap242, --beam-section, --panel-thickness
+};
+
+/// What was written and the figures of the run.
+struct ExportReport {
+  std::vector<std::string> files;  ///< relative to FABDIR, in the order written
+  ScheduleTotals totals;
+  int stepPrototypes = 0;
+  int stepInstances = 0;
+  long long assemblyStepBytes = 0;
+  double stepSeconds = 0.0;
+  double dxfSeconds = 0.0;  ///< flat patterns, nesting and sheets
+  double viewSeconds = 0.0;
+  double scheduleSeconds = 0.0;
+};
+
+/// Checks the options (one line naming the option on failure, kInvalidInput).
+Status validateExportOptions(const ExportOptions& options);
+
+/// Writes the outputs of `model` into fabDir (which must exist). On failure nothing of this
+/// export is left in fabDir.
+Result<ExportReport> exportFabrication(const fabrication::FabricationModel& model,
+                                       const std::string& fabDir,
+                                       const ExportOptions& options = {});
+
+/// `rotpatch export FABDIR`: loadFabrication(fabDir), then exportFabrication.
+Result<ExportReport> exportFabricationDirectory(const std::string& fabDir,
+                                                const ExportOptions& options = {});
+
+/// Fabricate and export in one go (`rotpatch run MESH --out DIR --fabricate`): reads `input`
+/// (a run directory with quadmesh.obj and patches.json, or a quad mesh file), fabricates it,
+/// writes the fabrication files (parts.json, schedule.csv, frame.obj, model.json) into outDir
+/// and exports into the same directory.
+Result<ExportReport> fabricateAndExport(const std::string& input, const std::string& outDir,
+                                        const fabrication::FabricationOptions& fabricationOptions,
+                                        const ExportOptions& exportOptions = {});
+
+}  // namespace rotpatch
