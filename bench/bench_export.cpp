@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "examples/generators/c1_sweep.h"
@@ -39,10 +40,18 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 }  // namespace
 
+/// Usage: bench_export [runs=3] [frame=square|diagonal|none]
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const std::string frame = argc > 2 ? argv[2] : "square";
   const double scale = 5.4;     // canopy of about 95 m x 38 m (profile length)
   const int rows = 35;          // faces along the profile
   const int columns = 100;      // faces along the three arcs together
@@ -67,7 +76,9 @@ int main(int argc, char** argv) {
   fabrication::FabricationOptions fo;
   fo.units = "m";
   fo.scale = scale;
-  fo.frame = fabrication::FrameType::kSquare;
+  fo.frame = frame == "diagonal" ? fabrication::FrameType::kDiagonal
+             : frame == "none"   ? fabrication::FrameType::kNone
+                                 : fabrication::FrameType::kSquare;
   fo.depthMm = 1500.0;
   fo.panels = fabrication::PanelType::kRotational;
   auto t0 = std::chrono::steady_clock::now();
@@ -87,32 +98,35 @@ int main(int argc, char** argv) {
   }
   const auto& m = model.value();
   using fabrication::PartKind;
-  std::printf("input: c1 canopy, %zu patches, %d panels, %d nodes, %d beams, %d webs (%zu parts); "
+  std::printf("input: c1 canopy, %zu patches, frame %s (depth 1500 mm), %d panels, %d nodes, %d beams, %d webs (%zu parts); "
               "classes: %d panel, %d node, %d beam, %d web; fabricate %.2f s\n",
-              patches.size(), m.count(PartKind::kPanel), m.count(PartKind::kNode),
+              patches.size(), frame.c_str(), m.count(PartKind::kPanel), m.count(PartKind::kNode),
               m.count(PartKind::kBeam), m.count(PartKind::kWeb), m.parts.size(),
               m.classCount(PartKind::kPanel), m.classCount(PartKind::kNode),
               m.classCount(PartKind::kBeam), m.classCount(PartKind::kWeb), fabricateSeconds);
-  std::vector<double> times, stepT, dxfT, viewT, schedT;
+  std::vector<double> times, cpu, stepT, dxfT, viewT, schedT;
   ExportReport last;
   for (int r = 0; r < runs; ++r) {
     t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuSeconds();
     auto report = exportFabricationDirectory(fab.string());
-    const double dt = since(t0);
+    const double dt = since(t0), dc = cpuSeconds() - c0;
     if (!report) {
       std::fprintf(stderr, "bench_export: %s\n", report.status().message().c_str());
       return 1;
     }
     times.push_back(dt);
+    cpu.push_back(dc);
     stepT.push_back(report->stepSeconds);
     dxfT.push_back(report->dxfSeconds);
     viewT.push_back(report->viewSeconds);
     schedT.push_back(report->scheduleSeconds);
     last = report.value();
-    std::printf("  run %d: %.2f s\n", r + 1, dt);
+    std::printf("  run %d: %.2f s wall, %.2f s CPU\n", r + 1, dt, dc);
   }
-  std::printf("export (load + STEP + DXF + view + schedules), median of %d: %.2f s (target < 20 s)\n",
-              runs, median(times));
+  std::printf("export (load + STEP + DXF + view + schedules), median of %d: %.2f s wall, %.2f s CPU "
+              "(target < 20 s)\n",
+              runs, median(times), median(cpu));
   std::printf("  stages (median): STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n",
               median(stepT), median(dxfT), median(viewT), median(schedT));
   std::printf("  STEP: %d prototypes, %d instances; assembly.step %.2f MB (target < 20 MB), "

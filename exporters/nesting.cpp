@@ -63,7 +63,8 @@ class Nester {
  public:
   Nester(const std::vector<NestShape>& shapes, const NestingOptions& o) : shapes_(shapes), o_(o) {
     const double s = o.unitsPerMm;
-    inflation_ = static_cast<ln::Coord>(std::ceil(0.5 * o.spacing * s));
+    // Half the spacing, and 5 micrometres for the integer rounding of rotated coordinates.
+    inflation_ = static_cast<ln::Coord>(std::ceil((0.5 * o.spacing + 0.005) * s));
     const double binW = o.sheetWidth - 2.0 * o.margin + 2.0 * inflation_ / s;
     const double binH = o.sheetHeight - 2.0 * o.margin + 2.0 * inflation_ / s;
     bin_ = ln::Box(static_cast<ln::Coord>(std::floor(binW * s)),

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 
@@ -62,21 +63,48 @@ bool parseStepText(const std::string& s, StepText& out) {
   }
 }
 
-/// Rewrites "#<id>" outside strings through `map`.
+/// Rewrites "#<id>" outside strings through `map`; with `digits` > 0 also rewrites every real
+/// number outside strings with that many significant digits (integers stay as they are).
 template <class Map>
-std::string renumber(const std::string& body, const Map& map) {
+std::string renumber(const std::string& body, const Map& map, int digits = 0) {
   std::string out;
   out.reserve(body.size() + 8);
   bool quoted = false;
-  for (size_t i = 0; i < body.size(); ++i) {
+  const size_t n = body.size();
+  for (size_t i = 0; i < n; ++i) {
     const char c = body[i];
     if (c == '\'') quoted = !quoted;
-    if (!quoted && c == '#' && i + 1 < body.size() && std::isdigit(static_cast<unsigned char>(body[i + 1]))) {
+    if (!quoted && c == '#' && i + 1 < n && std::isdigit(static_cast<unsigned char>(body[i + 1]))) {
       long id = 0;
       size_t k = i + 1;
-      while (k < body.size() && std::isdigit(static_cast<unsigned char>(body[k]))) id = id * 10 + (body[k++] - '0');
+      while (k < n && std::isdigit(static_cast<unsigned char>(body[k]))) id = id * 10 + (body[k++] - '0');
       out += '#';
       out += std::to_string(map(id));
+      i = k - 1;
+      continue;
+    }
+    const bool startsNumber =
+        std::isdigit(static_cast<unsigned char>(c)) ||
+        ((c == '-' || c == '+') && i + 1 < n && std::isdigit(static_cast<unsigned char>(body[i + 1])));
+    const bool afterName = i > 0 && (std::isalnum(static_cast<unsigned char>(body[i - 1])) ||
+                                     body[i - 1] == '_' || body[i - 1] == '.');
+    if (!quoted && digits > 0 && startsNumber && !afterName) {
+      size_t k = i + 1;
+      bool real = false;
+      while (k < n) {
+        const char d = body[k];
+        if (std::isdigit(static_cast<unsigned char>(d))) {
+          ++k;
+        } else if (d == '.' || d == 'E' || d == 'e') {
+          real = true;
+          ++k;
+          if ((d == 'E' || d == 'e') && k < n && (body[k] == '-' || body[k] == '+')) ++k;
+        } else {
+          break;
+        }
+      }
+      const std::string token = body.substr(i, k - i);
+      out += real ? stepReal(std::strtod(token.c_str(), nullptr), digits) : token;
       i = k - 1;
       continue;
     }
@@ -174,9 +202,15 @@ bool findRefs(const StepText& t, PrototypeRefs& r) {
   return false;
 }
 
-/// Writes "#id = body;" wrapping the body after commas (outside strings) near 76 columns.
+/// Significant digits of the reals written: 12 for the prototypes' geometry (local frames of a
+/// few metres: 1e-8 mm, below the files' 2e-7 mm uncertainty), 10 for the placements
+/// (structures of 100 m: 1e-5 mm; unit vectors: 1e-10).
+constexpr int kPrototypeDigits = 12;
+constexpr int kPlacementDigits = 10;
+
+/// Writes "#id=body;" wrapping the body after commas (outside strings) near 76 columns.
 void emit(std::string& out, long id, const std::string& body) {
-  std::string line = "#" + std::to_string(id) + " = ";
+  std::string line = "#" + std::to_string(id) + "=";
   const size_t start = out.size();
   out += line;
   size_t col = line.size();
@@ -196,10 +230,10 @@ void emit(std::string& out, long id, const std::string& body) {
 
 }  // namespace
 
-std::string stepReal(double x) {
+std::string stepReal(double x, int digits) {
   if (!std::isfinite(x) || x == 0.0) return "0.";
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.12G", x);
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*G", std::clamp(digits, 1, 17), x);
   std::string s = buf;
   const size_t e = s.find('E');
   const std::string mant = e == std::string::npos ? s : s.substr(0, e);
@@ -279,7 +313,7 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
       if (f > 0 && (startsWith(e.body, "APPLICATION_PROTOCOL_DEFINITION(") ||
                     startsWith(e.body, "APPLICATION_CONTEXT(")))
         continue;
-      emit(out, map[e.id], renumber(e.body, lookup));
+      emit(out, map[e.id], renumber(e.body, lookup, kPrototypeDigits));
     }
     if (bad) return Status::internal("assembly: prototype " + std::to_string(f) + " refers to a missing entity");
   }
@@ -316,15 +350,18 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
     const long axis = b, point = b + 1, dz = b + 2, dx = b + 3, idt = b + 4, rr = b + 5, nauo = b + 6,
                ipds = b + 7, cdsr = b + 8;
     const Vec3 z = in.R.col(2), x = in.R.col(0);
-    auto triple = [](const Vec3& v) { return "(" + stepReal(v.x()) + "," + stepReal(v.y()) + "," + stepReal(v.z()) + ")"; };
+    auto triple = [](const Vec3& v) {
+      return "(" + stepReal(v.x(), kPlacementDigits) + "," + stepReal(v.y(), kPlacementDigits) + "," +
+             stepReal(v.z(), kPlacementDigits) + ")";
+    };
     emit(out, axis, "AXIS2_PLACEMENT_3D('',#" + std::to_string(point) + ",#" + std::to_string(dz) + ",#" + std::to_string(dx) + ")");
     emit(out, point, "CARTESIAN_POINT(''," + triple(in.t) + ")");
     emit(out, dz, "DIRECTION(''," + triple(z) + ")");
     emit(out, dx, "DIRECTION(''," + triple(x) + ")");
     emit(out, idt, "ITEM_DEFINED_TRANSFORMATION('','',#" + std::to_string(map.at(r.originAxis)) + ",#" + std::to_string(axis) + ")");
-    emit(out, rr, "( REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(map.at(r.shapeRepresentation)) + ",#" +
-                      std::to_string(rep) + ") REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
-                      std::to_string(idt) + ") SHAPE_REPRESENTATION_RELATIONSHIP() )");
+    emit(out, rr, "(REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(map.at(r.shapeRepresentation)) + ",#" +
+                      std::to_string(rep) + ")REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
+                      std::to_string(idt) + ")SHAPE_REPRESENTATION_RELATIONSHIP())");
     emit(out, nauo, "NEXT_ASSEMBLY_USAGE_OCCURRENCE(" + quote(std::to_string(k + 1)) + "," + quote(in.name) +
                         ",'',#" + std::to_string(pd) + ",#" + std::to_string(map.at(r.productDefinition)) + ",$)");
     emit(out, ipds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(nauo) + ")");

@@ -29,7 +29,8 @@ Result<std::string> assembleStepText(const std::vector<std::string>& prototypeTe
                                      const std::string& name,
                                      const std::vector<StepAssemblyInstance>& instances);
 
-/// A real number as STEP writes it (a decimal point always, an upper-case exponent).
-std::string stepReal(double x);
+/// A real number as STEP writes it (a decimal point always, an upper-case exponent) with at most
+/// `digits` significant digits.
+std::string stepReal(double x, int digits = 12);
 
 }  // namespace rotpatch

@@ -33,12 +33,15 @@ gtest_discover_tests(fabrication_tests DISCOVERY_TIMEOUT 60)
 find_program(ROTPATCH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_executable(exporters_tests
   exporters/dxf_writer_test.cpp
+  exporters/export_fabrication_test.cpp
   exporters/flat_pattern_test.cpp
   exporters/nesting_test.cpp
   exporters/step_writer_test.cpp
 )
-target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::examples
-  rotpatch::occt rotpatch_test_support nlohmann_json::nlohmann_json)
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::fabrication
+  rotpatch::examples rotpatch::occt TinyGLTF::TinyGLTF rotpatch_test_support
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(exporters_tests PRIVATE
   ROTPATCH_SYSTEM_PYTHON="${ROTPATCH_SYSTEM_PYTHON}"
   ROTPATCH_DXF_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/exporters/dxf_check.py")
@@ -46,9 +49,11 @@ rotpatch_warnings(exporters_tests)
 gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/cmd_export_test.cpp
   cli/input_rejection_test.cpp
 )
-target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support)
+target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
+  rotpatch_test_support)
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

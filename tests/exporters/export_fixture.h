@@ -18,7 +18,16 @@ inline MatX3 exporterProfile() {
   return c;
 }
 
+/// A profile symmetric about the plane z = 2.3 (metres): rows v and 1 - v are mirror images.
+inline MatX3 symmetricProfile() {
+  MatX3 c(6, 3);
+  c << 3.0, 0, 0.0, 4.2, 0, 1.0, 4.6, 0, 1.9, 4.6, 0, 2.7, 4.2, 0, 3.6, 3.0, 0, 4.6;
+  return c;
+}
+
 struct ModelSpec {
+  bool symmetric = false;         ///< symmetricProfile() instead of exporterProfile()
+  bool allowMirror = false;
   int nU = 8;
   int nV = 4;
   double angle = 0.7;              ///< radians swept by the patch
@@ -36,7 +45,7 @@ inline fabrication::RunPatch specPatch(const ModelSpec& spec) {
   rp.id = 0;
   rp.nU = spec.nU;
   rp.nV = spec.nV;
-  MatX3 ctrl = exporterProfile();
+  MatX3 ctrl = spec.symmetric ? symmetricProfile() : exporterProfile();
   for (int i = 0; i < ctrl.rows(); ++i) ctrl.row(i) = motion.apply(ctrl.row(i).transpose()).transpose();
   rp.patch.profile = CubicBSpline(ctrl);
   rp.patch.axisPoint = motion.apply(Vec3::Zero());
@@ -65,6 +74,7 @@ inline fabrication::FabricationOptions specOptions(const ModelSpec& spec) {
   o.frame = spec.frame;
   o.depthMm = spec.frame == fabrication::FrameType::kNone ? 0.0 : spec.depthMm;
   o.panels = spec.panels;
+  o.allowMirror = spec.allowMirror;
   return o;
 }
 

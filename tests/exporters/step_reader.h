@@ -2,6 +2,9 @@
 // Reading STEP files back with OpenCASCADE's XCAF reader (the independent check of the STEP
 // exporter): products, components with their names and locations, colours, shapes.
 
+// OpenMesh before OpenCASCADE: OpenCASCADE's Handle macro breaks OpenMesh's headers.
+#include "geometry/mesh.h"
+
 #include <BRepCheck_Analyzer.hxx>
 #include <BRep_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
@@ -31,8 +34,6 @@
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include "geometry/mesh.h"
 
 namespace rotpatch::testing {
 
@@ -96,7 +97,7 @@ inline StepFile readStep(const std::string& path) {
     p.isAssembly = st->IsAssembly(l);
     Quantity_Color c;
     bool found = ct->GetColor(l, XCAFDoc_ColorGen, c) || ct->GetColor(l, XCAFDoc_ColorSurf, c);
-    if (!found) {
+    if (!found && !p.isAssembly) {
       // A sheet's colour comes back on its face.
       for (TopExp_Explorer ex(p.shape, TopAbs_FACE); ex.More() && !found; ex.Next())
         found = ct->GetColor(ex.Current(), XCAFDoc_ColorSurf, c) ||
