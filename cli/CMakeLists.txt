@@ -6,6 +6,7 @@ add_executable(rotpatch
   cmd_export.cpp
   cmd_info.cpp
   export_options.cpp
+  fabricate_export.cpp
 )
 target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::exporters rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)

@@ -75,7 +75,8 @@ void normalisePose(std::vector<Vec2>& pts, const Vec2 c0, const Vec2 c1) {
   }
 }
 
-/// Label placement: of the candidates inside the outline, the one farthest from it.
+/// Label placement: of the candidates inside the outline, the one farthest from it, preferring
+/// candidates near the centroid (ties along the middle of an elongated panel go to its centre).
 void placeLabel(FlatPattern& fp, std::vector<Vec2> candidates) {
   Vec2 c = Vec2::Zero();
   for (const Vec2& p : fp.outline) c += p;
@@ -86,10 +87,13 @@ void placeLabel(FlatPattern& fp, std::vector<Vec2> candidates) {
   for (size_t i = 0; i + 1 < n; ++i) candidates.push_back(0.5 * (candidates[i] + c));
   fp.labelPoint = c;
   fp.labelRoom = insidePolygon(c, fp.outline) ? distanceToOutline(c, fp.outline) : 0.0;
+  double best = fp.labelRoom;
   for (const Vec2& p : candidates) {
     if (!insidePolygon(p, fp.outline)) continue;
     const double d = distanceToOutline(p, fp.outline);
-    if (d > fp.labelRoom + 1e-9) {
+    const double score = d - 0.05 * (p - c).norm();
+    if (score > best + 1e-9) {
+      best = score;
       fp.labelRoom = d;
       fp.labelPoint = p;
     }

@@ -430,6 +430,27 @@ TEST(ExportFabrication, MirroredMembersGetAMirroredPrototype) {
   checkAssembly(e);
 }
 
+TEST(ExportFabrication, FabricateAndExportARunDirectory) {
+  // What `rotpatch run MESH --out DIR --fabricate` does after the run: DIR/fab/ from DIR.
+  TempDir run;
+  testing::ModelSpec spec;
+  spec.nU = 5;
+  spec.nV = 3;
+  std::vector<fabrication::RunPatch> patches{testing::specPatch(spec)};
+  ASSERT_TRUE(fabrication::writeRunDirectory(run.path().string(), fabrication::tessellatePatches(patches), patches));
+  const std::string fab = run.file("fab");
+  auto r = fabricateAndExport(run.path().string(), fab, testing::specOptions(spec));
+  ASSERT_TRUE(r) << r.status().message();
+  for (const char* f : {"parts.json", "schedule.csv", "frame.obj", "model.json", "assembly.step",
+                        "assembly.glb", "schedule.json", "schedule.md", "sheets/panels_1.dxf"})
+    EXPECT_TRUE(fs::exists(fs::path(fab) / f)) << f;
+  EXPECT_EQ(r->totals.panels, spec.nU * spec.nV);
+  EXPECT_EQ(r->totals.panelClasses, spec.nV) << "one class per row";
+  auto bad = fabricateAndExport(run.file("nothing"), run.file("fab2"), testing::specOptions(spec));
+  EXPECT_FALSE(bad);
+  EXPECT_FALSE(fs::exists(run.file("fab2")));
+}
+
 TEST(ExportFabrication, BadOptionsWriteNothing) {
   TempDir dir;
   auto model = testing::specModel(testing::ModelSpec());
