@@ -3,8 +3,10 @@ add_executable(rotpatch
   main.cpp
   cli_common.cpp
   cmd_example.cpp
+  cmd_fabricate.cpp
   cmd_info.cpp
+  cmd_verify.cpp
 )
-target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch)

@@ -10,5 +10,7 @@ int& exitCode();
 
 void registerExample(CLI::App& app);
 void registerInfo(CLI::App& app);
+void registerFabricate(CLI::App& app);
+void registerVerify(CLI::App& app);
 
 }  // namespace rotpatch::cli

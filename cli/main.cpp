@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", globalOptions().quiet, "No progress or warnings on stderr");
   registerExample(app);
   registerInfo(app);
+  registerFabricate(app);
+  registerVerify(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -53,7 +53,6 @@ struct Prepared {
   OrderingKind kind = OrderingKind::kCycle;
   int cycle = 0;
   int fixed = 0, group = 0;
-  std::vector<double> dist;  // n x n
   double sigMax = 0.0, sigMean = 0.0;
 };
 
@@ -64,13 +63,11 @@ Prepared prepare(const ShapeInput& s) {
   p.cycle = s.ordering == OrderingKind::kCycle ? s.cycleLength : 0;
   p.fixed = s.ordering == OrderingKind::kStar ? s.fixedCount : 0;
   p.group = s.ordering == OrderingKind::kStar ? s.groupSize : 0;
-  p.dist.assign(static_cast<size_t>(p.n) * p.n, 0.0);
   double sum = 0.0;
   int pairs = 0;
   for (int i = 0; i < p.n; ++i)
     for (int j = i + 1; j < p.n; ++j) {
       const double d = (s.points[i] - s.points[j]).norm();
-      p.dist[i * p.n + j] = p.dist[j * p.n + i] = d;
       p.sigMax = std::max(p.sigMax, d);
       sum += d;
       ++pairs;
@@ -84,12 +81,17 @@ bool sameType(const Prepared& a, const Prepared& b) {
          a.group == b.group;
 }
 
-bool distancesAgree(const Prepared& a, const Prepared& b, const std::vector<int>& perm,
-                    double slack) {
-  const int n = a.n;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (std::abs(a.dist[i * n + j] - b.dist[perm[i] * n + perm[j]]) > slack) return false;
+/// Pairwise distances of a and of b under perm agree within slack (necessary for a rigid motion
+/// within slack / 2). Neighbouring points first: they reject most wrong orderings.
+bool distancesAgree(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                    const std::vector<int>& perm, double slack) {
+  const int n = static_cast<int>(a.size());
+  for (int step = 1; step < n; ++step)
+    for (int i = 0; i + step < n; ++i) {
+      const int j = i + step;
+      const double da = (a[i] - a[j]).norm(), db = (b[perm[i]] - b[perm[j]]).norm();
+      if (std::abs(da - db) > slack) return false;
+    }
   return true;
 }
 
@@ -113,7 +115,7 @@ Alignment bestPrepared(const ShapeInput& from, const Prepared& pf, const ShapeIn
   if (!sameType(pf, pt)) return best;
   const double slack = std::isfinite(bound) ? 2.0 * bound + 1e-9 : kInf;
   for (const auto& o : orderings) {
-    if (std::isfinite(slack) && !distancesAgree(pf, pt, o.perm, slack)) continue;
+    if (std::isfinite(slack) && !distancesAgree(from.points, to.points, o.perm, slack)) continue;
     Alignment a = kabsch(from.points, to.points, o.perm, o.mirror);
     if (a.valid && a.residual < best.residual) best = std::move(a);
   }
@@ -302,6 +304,17 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
         toRepPerm[s].resize(shapes[s].points.size());
         std::iota(toRepPerm[s].begin(), toRepPerm[s].end(), 0);
         continue;
+      }
+      if (shapes[s].hasUnitPlacement && shapes[s].unitPerm.size() == shapes[s].points.size()) {
+        const double res = residualOf(shapes[r].points, shapes[s].points,
+                                      shapes[s].unitPlacement, shapes[s].unitPerm);
+        if (res <= options.toleranceMm) {
+          toRep[s] = shapes[s].unitPlacement;
+          toRepPerm[s] = shapes[s].unitPerm;
+          toRepResidual[s] = res;
+          unitRadius = std::max(unitRadius, res);
+          continue;
+        }
       }
       Alignment a = bestPrepared(shapes[r], prep[r], shapes[s], prep[s],
                                  orderings.get(shapes[r], mirror), options.toleranceMm);
@@ -493,6 +506,14 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     }
     out.classOf[i] = clusterClass[c];
   }
+  std::unordered_map<int, Alignment> protoToLeader;
+  auto identity = [](size_t k) {
+    Alignment a;
+    a.perm.resize(k);
+    std::iota(a.perm.begin(), a.perm.end(), 0);
+    a.valid = true;
+    return a;
+  };
   for (int i = 0; i < n; ++i) {
     const int p = out.prototypes[out.classOf[i]];
     if (p == i) {
@@ -503,33 +524,41 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       out.alignments[i] = std::move(a);
       continue;
     }
-    Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],
-                                    orderings.get(shapes[p], mirror), options.toleranceMm);
-    if (!(direct.valid && direct.residual <= options.toleranceMm)) {
-      // The chain prototype -> group leader -> item representative -> shape (each within its
-      // bound; the least-squares alignment of the ends need not be the best in the largest
-      // distance).
-      const int it = itemOfShape[i];
-      const int leaderItem = groupLeader[groupOfItem[it]];
-      const int lr = itemRep[leaderItem];
-      Alignment first = bestPrepared(shapes[p], prep[p], shapes[lr], prep[lr],
-                                     orderings.get(shapes[p], mirror), kInf);
-      Placement pl = first.placement;
-      std::vector<int> perm = first.perm;
+    // The chain prototype -> group leader -> item representative -> shape first (each step
+    // known); a direct alignment where the chain misses the tolerance.
+    const int it = itemOfShape[i];
+    const int g = groupOfItem[it];
+    const int leaderItem = groupLeader[g];
+    const int lr = itemRep[leaderItem];
+    Alignment best;
+    best.residual = kInf;
+    {
+      auto cached = protoToLeader.find(g);
+      if (cached == protoToLeader.end())
+        cached = protoToLeader
+                     .emplace(g, p == lr ? identity(shapes[p].points.size())
+                                         : bestPrepared(shapes[p], prep[p], shapes[lr], prep[lr],
+                                                        orderings.get(shapes[p], mirror), kInf))
+                     .first;
+      Placement pl = cached->second.placement;
+      std::vector<int> perm = cached->second.perm;
       auto chain = [&](const Placement& step, const std::vector<int>& stepPerm) {
         pl = compose(step, pl);
         for (auto& k : perm) k = stepPerm[k];
       };
       if (it != leaderItem) chain(itemToLeader[it], itemToLeaderPerm[it]);
       if (i != itemRep[it]) chain(toRep[i], toRepPerm[i]);
-      Alignment chained;
-      chained.placement = pl;
-      chained.perm = perm;
-      chained.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
-      chained.valid = true;
-      if (!direct.valid || chained.residual < direct.residual) direct = std::move(chained);
+      best.placement = pl;
+      best.perm = perm;
+      best.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
+      best.valid = cached->second.valid;
     }
-    out.alignments[i] = std::move(direct);
+    if (!(best.valid && best.residual <= options.toleranceMm)) {
+      Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],
+                                      orderings.get(shapes[p], mirror), options.toleranceMm);
+      if (direct.valid && direct.residual < best.residual) best = std::move(direct);
+    }
+    out.alignments[i] = std::move(best);
   }
   return out;
 }

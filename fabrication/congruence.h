@@ -35,6 +35,12 @@ struct ShapeInput {
   /// Parts with the same non-negative `unit` are known congruent (a row already checked) and are
   /// classified together; -1 for none.
   int unit = -1;
+  /// Optional: the rigid motion known to take the unit's first shape (lowest index) to this one,
+  /// with its correspondence (for example a row's rotation about its patch axis). It is checked
+  /// (the residual is computed) and saves an alignment; a motion that misses is ignored.
+  bool hasUnitPlacement = false;
+  Placement unitPlacement;
+  std::vector<int> unitPerm;
 };
 
 /// An ordering: the permutation perm[k] (prototype point k goes to part point perm[k]) and

@@ -5,6 +5,8 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <tuple>
+#include <unordered_map>
 
 #include "fabrication/congruence.h"
 #include "fabrication/panel_surface.h"
@@ -51,20 +53,46 @@ Placement frameOf(const Vec3& origin, const Vec3& z, const Vec3& xHint) {
 }
 
 double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                     const Placement& p, const std::vector<int>& perm) {
-  double r = 0.0;
-  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (p.apply(from[k]) - to[perm[k]]).norm());
-  return r;
+                     const Placement& p, const std::vector<int>& perm,
+                     double stopAbove = std::numeric_limits<double>::infinity()) {
+  double r2 = 0.0;
+  const double stop2 = stopAbove * stopAbove;
+  for (size_t k = 0; k < from.size() && r2 <= stop2; ++k)
+    r2 = std::max(r2, (p.apply(from[k]) - to[perm[k]]).squaredNorm());
+  return std::sqrt(r2);
 }
 
-/// Smallest residual of a fixed motion over the proper orderings of a shape.
-double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const Placement& p) {
+/// The proper orderings of a shape, cached per kind of ordering and size.
+const std::vector<Ordering>& properOrderings(const ShapeInput& s) {
+  thread_local std::map<std::tuple<int, int, int, int, int>, std::vector<Ordering>> cache;
+  const auto key = std::make_tuple(static_cast<int>(s.ordering), static_cast<int>(s.points.size()),
+                                   s.cycleLength, s.fixedCount, s.groupSize);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, admissibleOrderings(s, false)).first;
+  return it->second;
+}
+
+/// Smallest residual of a fixed motion over the proper orderings of a shape (and the ordering).
+double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const Placement& p,
+                             std::vector<int>* bestPerm = nullptr) {
   double best = std::numeric_limits<double>::infinity();
   if (from.points.size() != to.points.size()) return best;
-  for (const auto& o : admissibleOrderings(from, false))
-    best = std::min(best, residualUnder(from.points, to.points, p, o.perm));
+  for (const auto& o : properOrderings(from)) {
+    const double r = residualUnder(from.points, to.points, p, o.perm, best);
+    if (r < best) {
+      best = r;
+      if (bestPerm) *bestPerm = o.perm;
+    }
+  }
   return best;
 }
+
+struct PartKeyHash {
+  size_t operator()(const PartKey& k) const {
+    return (static_cast<size_t>(k.tag) * 0x9E3779B97F4A7C15ULL) ^
+           (static_cast<size_t>(k.a) * 0xC2B2AE3D27D4EB4FULL) ^ static_cast<size_t>(k.b + 1);
+  }
+};
 
 struct Labels {
   int patch = -1, row = -1;
@@ -100,6 +128,46 @@ Labels keyLabel(const PartKey& k, const RowStructure& rs, const FabricationInput
       return pairLabel(faceLabel(in, k.a), faceLabel(in, k.b));
   }
   return {};
+}
+
+/// Whether the shift maps everything that determines the part's points: the stars of the
+/// vertices (their normals, their members) and the corners of the faces it is made from.
+bool shiftDetermined(const PartKey& k, const QuadTopology& topo, const RowStructure& rs,
+                     const FabricationModel& model) {
+  auto starAndNeighbours = [&](int v) {
+    if (!rs.vertexShifts[v]) return false;
+    for (int w : topo.neighbours[v])
+      if (!rs.vertexShifts[w]) return false;
+    return true;
+  };
+  switch (k.tag) {
+    case PartKey::kPanel:
+      return rs.faceShifts[k.a];
+    case PartKey::kTopNode:
+      // With diagonal webs a top node's members reach the bottom nodes of its neighbours.
+      return model.diagonals ? starAndNeighbours(k.a) : static_cast<bool>(rs.vertexShifts[k.a]);
+    case PartKey::kBottomNode:
+      return starAndNeighbours(k.a);
+    case PartKey::kFaceNode: {
+      if (!rs.faceShifts[k.a]) return false;
+      for (size_t e = 0; e < topo.faces[k.a].size(); ++e) {
+        const int g = topo.faceAcross(k.a, static_cast<int>(e));
+        if (g >= 0 && !rs.faceShifts[g]) return false;
+      }
+      return true;
+    }
+    case PartKey::kTopChord:
+    case PartKey::kBottomChord:
+    case PartKey::kDiagonal:
+      return rs.vertexShifts[k.a] && rs.vertexShifts[k.b];
+    case PartKey::kVertical:
+      return rs.vertexShifts[k.a];
+    case PartKey::kDualChord:
+      return rs.faceShifts[k.a] && rs.faceShifts[k.b];
+    case PartKey::kFaceWeb:
+      return rs.faceShifts[k.a] && rs.vertexShifts[k.b];
+  }
+  return false;
 }
 
 /// The image of a key under the shift by one column, or false where it is undefined.
@@ -180,7 +248,6 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   const int nM = static_cast<int>(model.members.size());
   std::vector<ShapeInput> shapes;
   std::vector<PartKey> keys;
-  std::vector<std::vector<int>> depV, depF;
   model.parts.reserve(nP + nN + nM);
   shapes.reserve(nP + nN + nM);
   for (int f = 0; f < nP; ++f) {
@@ -188,48 +255,39 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     p.kind = PartKind::kPanel;
     p.layer = Layer::kTop;
     p.element = f;
-    p.points = panelPoints(model.panels[f]);
     ShapeInput s;
-    s.points = p.points;
+    s.points = panelPoints(model.panels[f]);
     s.ordering = OrderingKind::kCycle;
     s.cycleLength = static_cast<int>(model.panels[f].surface.corners.size());
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back({PartKey::kPanel, f, -1});
-    depV.push_back({});
-    depF.push_back({f});
   }
   for (int n = 0; n < nN; ++n) {
     Part p;
     p.kind = PartKind::kNode;
     p.layer = model.nodes[n].layer;
     p.element = n;
-    p.points = nodePoints(model, n);
     ShapeInput s;
-    s.points = p.points;
+    s.points = nodePoints(model, n);
     s.ordering = OrderingKind::kStar;
     s.fixedCount = sp.nodeFixed[n];
     s.groupSize = sp.nodeGroup[n];
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back(sp.nodeKeys[n]);
-    depV.push_back(sp.nodeDepV[n]);
-    depF.push_back(sp.nodeDepF[n]);
   }
   for (int m = 0; m < nM; ++m) {
     Part p;
     p.kind = model.members[m].kind;
     p.layer = model.members[m].layer;
     p.element = m;
-    p.points = memberPoints(model.members[m]);
     ShapeInput s;
-    s.points = p.points;
+    s.points = memberPoints(model.members[m]);
     s.ordering = OrderingKind::kEnds;
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back(sp.memberKeys[m]);
-    depV.push_back(sp.memberDepV[m]);
-    depF.push_back(sp.memberDepF[m]);
   }
   const int nParts = static_cast<int>(model.parts.size());
   for (int i = 0; i < nParts; ++i) {
@@ -259,14 +317,12 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     }
   }
   {
-    std::map<PartKey, int> partOfKey;
+    std::unordered_map<PartKey, int, PartKeyHash> partOfKey;
+    partOfKey.reserve(static_cast<size_t>(nParts - nP) * 2);
     for (int i = nP; i < nParts; ++i) partOfKey[keys[i]] = i;
     std::vector<int> succ(nParts, -1), pred(nParts, -1);
     for (int i = nP; i < nParts; ++i) {
-      bool ok = true;
-      for (int v : depV[i]) ok = ok && rs.vertexShifts[v];
-      for (int f : depF[i]) ok = ok && rs.faceShifts[f];
-      if (!ok) continue;
+      if (!shiftDetermined(keys[i], topo, rs, model)) continue;
       PartKey shifted;
       if (!shiftKey(keys[i], rs, shifted)) continue;
       auto it = partOfKey.find(shifted);
@@ -325,11 +381,34 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     row.stepAngle = -step;
     const double minus = residualOverOrderings(s0, s1, row.rotation(1));
     row.stepAngle = plus <= minus ? step : -step;
-    double worst = 0.0;
-    for (size_t k = 1; k < row.parts.size(); ++k)
-      worst = std::max(worst, residualOverOrderings(s0, shapes[row.parts[k]],
-                                                    row.rotation(static_cast<int>(k))));
-    row.rotationResidualMm = worst;
+  }
+  // The rows' rotations save the classification an alignment per part: from the unit's first
+  // shape (lowest part index) to each part of the row.
+  {
+    std::unordered_map<int, int> unitRep;
+    for (int i = 0; i < nParts; ++i)
+      if (unitOf[i] >= 0) unitRep.emplace(unitOf[i], i);
+    for (auto& row : model.rows) {
+      if (!row.hasRotation) continue;
+      int rep = unitRep[unitOf[row.parts.front()]];
+      auto at = std::find(row.parts.begin(), row.parts.end(), rep);
+      if (at == row.parts.end()) {  // a strip of a group whose first face is elsewhere
+        at = row.parts.begin();
+        rep = *at;
+      }
+      const int k0 = static_cast<int>(at - row.parts.begin());
+      double worst = 0.0;
+      for (size_t k = 0; k < row.parts.size(); ++k) {
+        const int part = row.parts[k];
+        if (part == rep) continue;
+        ShapeInput& s = shapes[part];
+        s.unitPlacement = row.rotation(static_cast<int>(k) - k0);
+        const double r = residualOverOrderings(shapes[rep], s, s.unitPlacement, &s.unitPerm);
+        s.hasUnitPlacement = r <= options.toleranceMm;
+        worst = std::max(worst, r);
+      }
+      row.rotationResidualMm = worst;
+    }
   }
 
   // Classification per kind.
@@ -340,12 +419,14 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     std::vector<int> idx;
     std::vector<ShapeInput> kindShapes;
     for (int i = 0; i < nParts; ++i)
-      if (model.parts[i].kind == kind) {
-        idx.push_back(i);
-        kindShapes.push_back(shapes[i]);
-      }
+      if (model.parts[i].kind == kind) idx.push_back(i);
+    kindShapes.reserve(idx.size());
+    for (int i : idx) kindShapes.push_back(std::move(shapes[i]));
     if (idx.empty()) continue;
     const Classification cls = classifyShapes(kindShapes, co);
+    for (size_t k = 0; k < idx.size(); ++k) model.parts[idx[k]].points = std::move(kindShapes[k].points);
+    kindShapes.clear();
+    kindShapes.shrink_to_fit();
     const int base = static_cast<int>(model.classes.size());
     for (size_t c = 0; c < cls.prototypes.size(); ++c) {
       CongruenceClass cc;

@@ -201,7 +201,8 @@ double planarityDeviation(const std::vector<Vec3>& pts) {
   c /= static_cast<double>(pts.size());
   Mat3 C = Mat3::Zero();
   for (const auto& p : pts) C += (p - c) * (p - c).transpose();
-  Eigen::SelfAdjointEigenSolver<Mat3> es(C);
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(C);
   const Vec3 n = es.eigenvectors().col(0);
   double d = 0.0;
   for (const auto& p : pts) d = std::max(d, std::abs((p - c).dot(n)));

@@ -106,8 +106,6 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
   // Top nodes: one per vertex; normal from the fan of incident faces.
   model.nodes.assign(nV, Node{});
   sp.nodeKeys.resize(nV);
-  sp.nodeDepV.resize(nV);
-  sp.nodeDepF.resize(nV);
   for (int v = 0; v < nV; ++v) {
     Node& n = model.nodes[v];
     n.layer = Layer::kTop;
@@ -123,15 +121,11 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
     if (!topo.vertexFaces[v].empty()) fallback = model.panels[topo.vertexFaces[v][0]].normal;
     n.normal = unitOr(s, fallback);
     sp.nodeKeys[v] = {PartKey::kTopNode, v, -1};
-    sp.nodeDepV[v] = {v};
-    sp.nodeDepF[v] = topo.vertexFaces[v];
   }
   // Top chords: one per edge.
   const int nE = static_cast<int>(topo.edges.size());
   model.members.assign(nE, Member{});
   sp.memberKeys.resize(nE);
-  sp.memberDepV.resize(nE);
-  sp.memberDepF.resize(nE);
   for (int e = 0; e < nE; ++e) {
     Member& m = model.members[e];
     m.kind = PartKind::kBeam;
@@ -139,7 +133,6 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
     m.edge = e;
     m.nodes = {topo.edges[e][0], topo.edges[e][1]};
     sp.memberKeys[e] = {PartKey::kTopChord, topo.edges[e][0], topo.edges[e][1]};
-    sp.memberDepV[e] = {topo.edges[e][0], topo.edges[e][1]};
   }
   addSpaceFrame(topo, model, sp);
   // Member geometry from the nodes.

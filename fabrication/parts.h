@@ -4,6 +4,7 @@
 // length, end-cut planes and section frames) and, for double-layer space frames, the bottom
 // layer and the webs.
 
+#include <tuple>
 #include <vector>
 
 #include "fabrication/congruence.h"
@@ -31,6 +32,7 @@ struct PartKey {
   int a = -1, b = -1;
   bool faceA() const { return tag == kPanel || tag == kFaceNode || tag == kDualChord || tag == kFaceWeb; }
   bool faceB() const { return tag == kDualChord; }
+  bool operator==(const PartKey& o) const { return tag == o.tag && a == o.a && b == o.b; }
   bool operator<(const PartKey& o) const {
     return std::tie(tag, a, b) < std::tie(o.tag, o.a, o.b);
   }
@@ -42,8 +44,6 @@ struct StructureParts {
   std::vector<Vec3> vertices;              ///< mesh vertices, mm
   std::vector<PartKey> nodeKeys, memberKeys;
   std::vector<int> nodeFixed, nodeGroup;   ///< per node: star ordering (congruence.h)
-  /// Per node and member: the vertices whose stars and the faces whose corners determine it.
-  std::vector<std::vector<int>> nodeDepV, nodeDepF, memberDepV, memberDepF;
 };
 
 /// Fills model.panels (vertices, centre, normal; surfaces are set by panel_surface.h),

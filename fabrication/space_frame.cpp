@@ -7,7 +7,7 @@ namespace rotpatch::fabrication {
 namespace {
 
 int addMember(FabricationModel& model, StructureParts& sp, PartKind kind, Layer layer, int n0,
-              int n1, PartKey key, std::vector<int> depV, std::vector<int> depF, int edge = -1) {
+              int n1, PartKey key, int edge = -1) {
   Member m;
   m.kind = kind;
   m.layer = layer;
@@ -15,14 +15,11 @@ int addMember(FabricationModel& model, StructureParts& sp, PartKind kind, Layer 
   m.edge = edge;
   model.members.push_back(m);
   sp.memberKeys.push_back(key);
-  sp.memberDepV.push_back(std::move(depV));
-  sp.memberDepF.push_back(std::move(depF));
   return static_cast<int>(model.members.size()) - 1;
 }
 
 int addNode(FabricationModel& model, StructureParts& sp, Layer layer, int source,
-            const Vec3& position, const Vec3& normal, PartKey key, std::vector<int> depV,
-            std::vector<int> depF) {
+            const Vec3& position, const Vec3& normal, PartKey key) {
   Node n;
   n.layer = layer;
   n.source = source;
@@ -30,18 +27,11 @@ int addNode(FabricationModel& model, StructureParts& sp, Layer layer, int source
   n.normal = normal;
   model.nodes.push_back(n);
   sp.nodeKeys.push_back(key);
-  sp.nodeDepV.push_back(std::move(depV));
-  sp.nodeDepF.push_back(std::move(depF));
   sp.nodeFixed.push_back(1);
   sp.nodeGroup.push_back(1);
   return static_cast<int>(model.nodes.size()) - 1;
 }
 
-std::vector<int> withNeighbours(const QuadTopology& topo, int v) {
-  std::vector<int> d{v};
-  d.insert(d.end(), topo.neighbours[v].begin(), topo.neighbours[v].end());
-  return d;
-}
 
 }  // namespace
 
@@ -51,6 +41,12 @@ void addSpaceFrame(const QuadTopology& topo, FabricationModel& model, StructureP
   sp.nodeFixed.assign(model.nodes.size(), 1);
   sp.nodeGroup.assign(model.nodes.size(), 1);
   const double D = model.depthMm;
+  const size_t extraMembers = model.frame == FrameType::kSquare ? nV + 3 * nE : 4 * nF + nE;
+  if (model.frame != FrameType::kNone) {
+    model.members.reserve(model.members.size() + extraMembers);
+    sp.memberKeys.reserve(model.members.capacity());
+    model.nodes.reserve(model.nodes.size() + std::max(nV, nF));
+  }
   switch (model.frame) {
     case FrameType::kNone: {
       for (int v = 0; v < nV; ++v)
@@ -61,25 +57,25 @@ void addSpaceFrame(const QuadTopology& topo, FabricationModel& model, StructureP
       for (int v = 0; v < nV; ++v) {
         const Node top = model.nodes[v];
         addNode(model, sp, Layer::kBottom, v, top.position - D * top.normal, top.normal,
-                {PartKey::kBottomNode, v, -1}, withNeighbours(topo, v), {});
+                {PartKey::kBottomNode, v, -1});
       }
       std::vector<int> vertical(nV), bottomChord(nE);
       std::vector<std::array<int, 2>> diag(nE, {-1, -1});
       for (int v = 0; v < nV; ++v)
         vertical[v] = addMember(model, sp, PartKind::kWeb, Layer::kWeb, v, nV + v,
-                                {PartKey::kVertical, v, -1}, {v}, {});
+                                {PartKey::kVertical, v, -1});
       for (int e = 0; e < nE; ++e) {
         const int a = topo.edges[e][0], b = topo.edges[e][1];
         bottomChord[e] = addMember(model, sp, PartKind::kBeam, Layer::kBottom, nV + a, nV + b,
-                                   {PartKey::kBottomChord, a, b}, {a, b}, {}, e);
+                                   {PartKey::kBottomChord, a, b}, e);
       }
       if (model.diagonals)
         for (int e = 0; e < nE; ++e) {
           const int a = topo.edges[e][0], b = topo.edges[e][1];
           diag[e][0] = addMember(model, sp, PartKind::kWeb, Layer::kWeb, a, nV + b,
-                                 {PartKey::kDiagonal, a, b}, {a, b}, {}, e);
+                                 {PartKey::kDiagonal, a, b}, e);
           diag[e][1] = addMember(model, sp, PartKind::kWeb, Layer::kWeb, b, nV + a,
-                                 {PartKey::kDiagonal, b, a}, {a, b}, {}, e);
+                                 {PartKey::kDiagonal, b, a}, e);
         }
       // Diagonal from top x to bottom y' of edge e.
       auto diagonal = [&](int e, int x) { return diag[e][topo.edges[e][0] == x ? 0 : 1]; };
@@ -101,33 +97,27 @@ void addSpaceFrame(const QuadTopology& topo, FabricationModel& model, StructureP
           sp.nodeFixed[n] = 2;
           sp.nodeGroup[n] = model.diagonals ? 2 : 1;
         }
-        if (model.diagonals) sp.nodeDepV[v] = withNeighbours(topo, v);
       }
       break;
     }
     case FrameType::kDiagonal: {
       for (int f = 0; f < nF; ++f) {
         const Panel& p = model.panels[f];
-        std::vector<int> depF{f};
-        for (size_t k = 0; k < topo.faces[f].size(); ++k) {
-          const int g = topo.faceAcross(f, static_cast<int>(k));
-          if (g >= 0) depF.push_back(g);
-        }
         addNode(model, sp, Layer::kBottom, f, p.centre - D * p.normal, p.normal,
-                {PartKey::kFaceNode, f, -1}, {}, depF);
+                {PartKey::kFaceNode, f, -1});
       }
       std::vector<std::vector<int>> web(nF);
       std::vector<int> dual(nE, -1);
       for (int f = 0; f < nF; ++f)
         for (int v : topo.faces[f])
           web[f].push_back(addMember(model, sp, PartKind::kWeb, Layer::kWeb, v, nV + f,
-                                     {PartKey::kFaceWeb, f, v}, {v}, {f}));
+                                     {PartKey::kFaceWeb, f, v}));
       for (int e = 0; e < nE; ++e) {
         int f = topo.edgeFaces[e][0], g = topo.edgeFaces[e][1];
         if (f < 0 || g < 0) continue;
         if (f > g) std::swap(f, g);
         dual[e] = addMember(model, sp, PartKind::kBeam, Layer::kBottom, nV + f, nV + g,
-                            {PartKey::kDualChord, f, g}, {}, {f, g}, e);
+                            {PartKey::kDualChord, f, g}, e);
       }
       auto webOf = [&](int f, int v) {
         const auto& c = topo.faces[f];

@@ -218,7 +218,7 @@ struct Row {
   Vec3 axisDir = Vec3::UnitZ();   ///< unit
   double stepAngle = 0.0;       ///< radians, element i to i + 1
   /// Largest distance between the points of element i + k and the rotated points of element i
-  /// (for every k, element 0 to each other element), mm.
+  /// (from one element, the first of its class unit, to every other), mm.
   double rotationResidualMm = 0.0;
 
   /// The rigid motion that takes element i to element i + k.
