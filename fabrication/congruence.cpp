@@ -542,16 +542,23 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
                      .first;
       Placement pl = cached->second.placement;
       std::vector<int> perm = cached->second.perm;
+      bool valid = cached->second.valid && perm.size() == shapes[i].points.size();
       auto chain = [&](const Placement& step, const std::vector<int>& stepPerm) {
+        if (!valid || stepPerm.size() != perm.size()) {
+          valid = false;
+          return;
+        }
         pl = compose(step, pl);
         for (auto& k : perm) k = stepPerm[k];
       };
       if (it != leaderItem) chain(itemToLeader[it], itemToLeaderPerm[it]);
       if (i != itemRep[it]) chain(toRep[i], toRepPerm[i]);
-      best.placement = pl;
-      best.perm = perm;
-      best.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
-      best.valid = cached->second.valid;
+      if (valid) {
+        best.placement = pl;
+        best.perm = perm;
+        best.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
+        best.valid = true;
+      }
     }
     if (!(best.valid && best.residual <= options.toleranceMm)) {
       Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],

@@ -149,12 +149,19 @@ bool shiftDetermined(const PartKey& k, const QuadTopology& topo, const RowStruct
     case PartKey::kBottomNode:
       return starAndNeighbours(k.a);
     case PartKey::kFaceNode: {
+      // The faces across its edges shift, onto the faces across the edges of the image.
       if (!rs.faceShifts[k.a]) return false;
+      std::vector<int> image, across;
+      const int f2 = rs.nextFace[k.a];
       for (size_t e = 0; e < topo.faces[k.a].size(); ++e) {
         const int g = topo.faceAcross(k.a, static_cast<int>(e));
         if (g >= 0 && !rs.faceShifts[g]) return false;
+        image.push_back(g >= 0 ? rs.nextFace[g] : -1);
+        across.push_back(topo.faceAcross(f2, static_cast<int>(e)));
       }
-      return true;
+      std::sort(image.begin(), image.end());
+      std::sort(across.begin(), across.end());
+      return image == across;
     }
     case PartKey::kTopChord:
     case PartKey::kBottomChord:
@@ -473,7 +480,10 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       m.placement.R = a.placement.R * cc.localFrame.R;
       m.placement.t = a.placement.R * cc.localFrame.t + a.placement.t;
       m.correspondence = a.perm;
-      m.residualMm = residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm);
+      m.residualMm = a.valid && a.perm.size() == cc.prototype.size() &&
+                             cc.prototype.size() == model.parts[part].points.size()
+                         ? residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm)
+                         : std::numeric_limits<double>::infinity();
       if (!(m.residualMm <= options.toleranceMm)) {
         const Part& p = model.parts[part];
         if (p.rowIndex >= 0) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "examples/generators/c1_sweep.h"
 #include "examples/generators/sampling.h"
 #include "fabrication/fabricate.h"
 #include "fabrication/run_input.h"
@@ -52,6 +53,44 @@ inline fabrication::FabricationInput closedBand(int nU, int nV, unsigned seed) {
   auto in = fabrication::makeFabricationInput(soup, patches, "band.obj");
   EXPECT_TRUE(in.isOk()) << in.status().message();
   return std::move(in.value());
+}
+
+}  // namespace rotpatch::testing
+
+namespace rotpatch::testing {
+
+/// The patches of a C1 sweep with n_u proportional to each arc's length (edge about `edge`).
+inline std::vector<fabrication::RunPatch> sweepPatches(const examples::C1Sweep& sweep, int nV,
+                                                       double edge) {
+  std::vector<fabrication::RunPatch> out;
+  for (size_t i = 0; i < sweep.patches.size(); ++i) {
+    fabrication::RunPatch rp;
+    rp.id = static_cast<int>(i);
+    rp.patch = sweep.patches[i];
+    rp.nU = std::max(1, static_cast<int>(std::lround(sweep.arcLengths[i] / edge)));
+    rp.nV = nV;
+    out.push_back(rp);
+  }
+  return out;
+}
+
+/// A quad grid of f over [0, 1]^2 without groups (any polygon mesh), as an input.
+inline fabrication::FabricationInput plainGrid(const examples::SurfaceFn& f, int nu, int nv,
+                                               const std::string& name = "grid.obj") {
+  auto soup = examples::sampleQuadGrid(f, nu, nv);
+  auto in = fabrication::makeFabricationInput(soup, {}, name);
+  EXPECT_TRUE(in.isOk()) << in.status().message();
+  return std::move(in.value());
+}
+
+/// Fabrication options in metres with a frame.
+inline fabrication::FabricationOptions metres(fabrication::FrameType frame = fabrication::FrameType::kNone,
+                                              double depthMm = 600) {
+  fabrication::FabricationOptions o;
+  o.units = "m";
+  o.frame = frame;
+  o.depthMm = depthMm;
+  return o;
 }
 
 }  // namespace rotpatch::testing
