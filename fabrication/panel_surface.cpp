@@ -77,11 +77,12 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
   std::map<int, int> cornerId;
   std::map<std::pair<int, int>, int> edgeId;  // (edge, k along edges[e][0] -> [1])
   std::vector<Vec3> X;
-  std::vector<char> fixedV;
+  std::vector<char> fixedV, onBoundary;
   std::vector<std::vector<int>> faceGrid(nF);
   auto newVertex = [&](const Vec3& p, bool fixed) {
     X.push_back(p);
     fixedV.push_back(fixed);
+    onBoundary.push_back(0);
     return static_cast<int>(X.size()) - 1;
   };
   // Fixed faces first, so that shared edge points take the fixed face's position.
@@ -101,8 +102,12 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
           cornerK = a == 0 ? (b == 0 ? 0 : 3) : (b == 0 ? 1 : 2);
         if (cornerK >= 0) {
           auto it = cornerId.find(c[cornerK]);
-          id = it != cornerId.end() ? it->second
-                                    : (cornerId[c[cornerK]] = newVertex(panel.surface.corners[cornerK], true));
+          if (it != cornerId.end()) {
+            id = it->second;
+          } else {
+            id = cornerId[c[cornerK]] = newVertex(panel.surface.corners[cornerK], true);
+            onBoundary.back() = topo.boundary[c[cornerK]];
+          }
         } else if (b == 0 || a == n || b == n || a == 0) {
           // Edge k of the face and the local parameter along it from corner k.
           int k, tau;
@@ -116,9 +121,12 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
           if (it != edgeId.end()) {
             id = it->second;
           } else {
+            // Free on an edge between two transition faces and on a transition face's boundary
+            // edge (smoothed along the boundary curve).
             const int g = topo.faceAcross(f, k);
-            const bool free = isSmooth[f] && g >= 0 && isSmooth[g];
+            const bool free = isSmooth[f] && (g < 0 || isSmooth[g]);
             id = edgeId[{e, global}] = newVertex(panel.surface.point(s, t), !free);
+            onBoundary.back() = g < 0;
           }
         } else {
           id = newVertex(panel.surface.point(s, t), !isSmooth[f]);
@@ -145,10 +153,15 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
   }
   using SpMat = Eigen::SparseMatrix<double>;
   std::vector<Eigen::Triplet<double>> tl;
+  // Uniform Laplacian; on the mesh boundary the Laplacian of the boundary curve (its two
+  // neighbours along the boundary), so that boundary points are smoothed along the boundary.
   for (int i = 0; i < N; ++i) {
     tl.emplace_back(i, i, 1.0);
-    const double w = adj[i].empty() ? 0.0 : 1.0 / adj[i].size();
-    for (int j : adj[i]) tl.emplace_back(i, j, -w);
+    std::vector<int> nb;
+    for (int j : adj[i])
+      if (!onBoundary[i] || onBoundary[j]) nb.push_back(j);
+    const double w = nb.empty() ? 0.0 : 1.0 / nb.size();
+    for (int j : nb) tl.emplace_back(i, j, -w);
   }
   SpMat L(N, N);
   L.setFromTriplets(tl.begin(), tl.end());

@@ -27,8 +27,9 @@ void finishMember(Member& m, double setbackMm) {
   for (int e = 0; e < 2; ++e) {
     const Vec3 out = e == 0 ? x : Vec3(-x);  // from the node into the member
     const Vec3& n = m.endNormals[e];
+    // Along the normal (a vertical web) the cut is normal to the member.
     const Vec3 proj = out - out.dot(n) * n;
-    const Vec3 dir = unitOr(proj, out);
+    const Vec3 dir = proj.norm() > 1e-9 ? Vec3(proj.normalized()) : out;
     m.endCuts[e].point = m.ends[e] + setbackMm * out;
     m.endCuts[e].normal = -dir;  // towards the node, away from the body
     m.endAngles[e] = std::acos(std::clamp(std::abs(out.dot(dir)), 0.0, 1.0));

@@ -14,8 +14,8 @@ struct QuadTopology {
   int numVertices = 0;
   std::vector<std::vector<int>> faces;           ///< corners, counter-clockwise from the front
   std::vector<std::array<int, 2>> edges;         ///< vertex pairs, first < second
-  /// Per edge: the face on each side (-1 on the boundary), the first the one in which the edge
-  /// runs from edges[e][0] to edges[e][1].
+  /// Per edge: the face on each side, the first the one in which the edge runs from edges[e][0]
+  /// to edges[e][1]; -1 for the missing side of a boundary edge (either slot).
   std::vector<std::array<int, 2>> edgeFaces;
   /// Per face, per corner k: the edge from corner k to corner k + 1.
   std::vector<std::vector<int>> faceEdges;

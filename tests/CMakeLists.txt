@@ -23,9 +23,14 @@ rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(fabrication_tests
+  fabrication/congruence_test.cpp
   fabrication/fabricate_test.cpp
+  fabrication/fabrication_io_test.cpp
+  fabrication/panel_surface_test.cpp
+  fabrication/space_frame_test.cpp
 )
 target_link_libraries(fabrication_tests PRIVATE rotpatch::fabrication rotpatch::examples
+  nlohmann_json::nlohmann_json
   rotpatch_test_support)
 rotpatch_warnings(fabrication_tests)
 gtest_discover_tests(fabrication_tests DISCOVERY_TIMEOUT 60)

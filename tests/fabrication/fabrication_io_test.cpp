@@ -1,0 +1,160 @@
+// FABDIR (fabrication_io.h) and verification (verify.h): what is written reads back, and the
+// verification catches forged placements and counts.
+
+#include "fabrication/fabrication_io.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "fabrication/verify.h"
+#include "tests/fabrication/fabrication_test_util.h"
+#include "tests/support/test_support.h"
+
+namespace rotpatch::fabrication {
+namespace {
+
+FabricationModel sampleModel(FrameType frame = FrameType::kSquare, bool rotational = true) {
+  std::vector<RunPatch> patches{
+      testing::revolutionPatch(0, 6, 3, 1.2, examples::randomRigidMotion(4, 10.0))};
+  auto in = makeFabricationInput(tessellatePatches(patches), patches, "run.obj");
+  EXPECT_TRUE(in.isOk());
+  auto o = testing::metres(frame, 500);
+  o.panels = rotational ? PanelType::kRotational : PanelType::kBilinear;
+  o.jointWidthMm = 12;
+  auto r = fabricate(*in, o);
+  EXPECT_TRUE(r.isOk()) << r.status().message();
+  return std::move(r.value());
+}
+
+TEST(FabricationIo, WrittenModelReadsBack) {
+  for (FrameType frame : {FrameType::kSquare, FrameType::kDiagonal}) {
+    SCOPED_TRACE(frameTypeName(frame));
+    const FabricationModel m = sampleModel(frame);
+    testing::TempDir dir;
+    ASSERT_TRUE(writeFabrication(dir.file("fab"), m).isOk());
+    auto back = loadFabrication(dir.file("fab"));
+    ASSERT_TRUE(back.isOk()) << back.status().message();
+    ASSERT_EQ(back->parts.size(), m.parts.size());
+    ASSERT_EQ(back->classes.size(), m.classes.size());
+    ASSERT_EQ(back->rows.size(), m.rows.size());
+    ASSERT_EQ(back->panels.size(), m.panels.size());
+    ASSERT_EQ(back->members.size(), m.members.size());
+    EXPECT_EQ(back->frame, m.frame);
+    for (size_t i = 0; i < m.parts.size(); ++i) {
+      EXPECT_EQ(back->parts[i].id, m.parts[i].id);
+      EXPECT_EQ(back->parts[i].classIndex, m.parts[i].classIndex);
+      EXPECT_EQ(back->parts[i].row, m.parts[i].row);
+      for (size_t k = 0; k < m.parts[i].points.size(); ++k)
+        EXPECT_EQ(back->parts[i].points[k], m.parts[i].points[k]);  // 17 digits round-trip
+    }
+    for (size_t c = 0; c < m.classes.size(); ++c) {
+      EXPECT_EQ(back->classes[c].count(), m.classes[c].count());
+      EXPECT_EQ(back->classes[c].prototypePart, m.classes[c].prototypePart);
+      EXPECT_EQ(back->classes[c].members[0].placement.R, m.classes[c].members[0].placement.R);
+    }
+    for (size_t f = 0; f < m.panels.size(); ++f) {
+      EXPECT_EQ(back->panels[f].surface.type, m.panels[f].surface.type);
+      EXPECT_LT((back->panels[f].surface.point(0.3, 0.6) - m.panels[f].surface.point(0.3, 0.6)).norm(),
+                1e-9);
+      EXPECT_EQ(back->panels[f].jointOutline, m.panels[f].jointOutline);
+    }
+    EXPECT_EQ(back->members[3].endCuts[1].normal, m.members[3].endCuts[1].normal);
+    EXPECT_EQ(back->rows[0].stepAngle, m.rows[0].stepAngle);
+    auto rep = verifyFabrication(dir.file("fab"));
+    ASSERT_TRUE(rep.isOk());
+    EXPECT_TRUE(rep->ok()) << rep->violations.front().message;
+    EXPECT_EQ(rep->membersChecked, static_cast<int>(m.parts.size()));
+    // The schedule has a header and one line per class.
+    EXPECT_EQ(testing::lineCount(testing::readText(dir.file("fab/schedule.csv"))),
+              1 + static_cast<int>(m.classes.size()));
+  }
+}
+
+TEST(FabricationIo, PartsJsonHasTheDocumentedFields) {
+  const FabricationModel m = sampleModel(FrameType::kNone, false);
+  testing::TempDir dir;
+  ASSERT_TRUE(writeFabrication(dir.path().string(), m).isOk());
+  std::ifstream in(dir.file("parts.json"));
+  nlohmann::json j;
+  in >> j;
+  EXPECT_EQ(j["units"], "mm");
+  EXPECT_EQ(j["tolerance_mm"], 0.5);
+  EXPECT_EQ(j["allow_mirror"], false);
+  ASSERT_FALSE(j["classes"].empty());
+  const auto& c = j["classes"][0];
+  for (const char* key : {"id", "kind", "count", "prototype", "members"}) EXPECT_TRUE(c.contains(key)) << key;
+  EXPECT_TRUE(c["prototype"].contains("points"));
+  const auto& mem = c["members"][0];
+  for (const char* key : {"part", "rotation", "translation", "residual_mm"}) EXPECT_TRUE(mem.contains(key)) << key;
+  EXPECT_EQ(mem["rotation"].size(), 3u);
+  EXPECT_EQ(mem["rotation"][0].size(), 3u);
+  const auto& p = j["parts"][0];
+  for (const char* key : {"id", "kind", "class", "points", "patch", "row"}) EXPECT_TRUE(p.contains(key)) << key;
+  EXPECT_EQ(p["id"].get<std::string>().rfind("P-", 0), 0u);
+  EXPECT_EQ(p["points"].size(), 4u);  // bilinear: the corners
+  // A node: its position then a point 100 mm along each member.
+  for (const auto& q : j["parts"])
+    if (q["kind"] == "node") {
+      const Vec3 c0(q["points"][0][0], q["points"][0][1], q["points"][0][2]);
+      for (size_t k = 1; k < q["points"].size(); ++k) {
+        const Vec3 pk(q["points"][k][0], q["points"][k][1], q["points"][k][2]);
+        EXPECT_NEAR((pk - c0).norm(), 100.0, 1e-9);
+      }
+      break;
+    }
+}
+
+TEST(Verify, CatchesForgedPlacementsAndCounts) {
+  const FabricationModel m = sampleModel();
+  ASSERT_TRUE(verifyCongruence(m).ok());
+  {
+    FabricationModel f = m;
+    f.classes[0].members.back().placement.t += Vec3(3 * m.toleranceMm, 0, 0);
+    const auto rep = verifyCongruence(f);
+    ASSERT_FALSE(rep.ok());
+    EXPECT_NE(rep.violations[0].message.find(f.parts[f.classes[0].members.back().part].id),
+              std::string::npos);
+  }
+  {
+    FabricationModel f = m;
+    Mat3 flip = Mat3::Identity();
+    flip(0, 0) = -1;
+    f.classes[1].members[0].placement.R = f.classes[1].members[0].placement.R * flip;
+    const auto rep = verifyCongruence(f);
+    ASSERT_FALSE(rep.ok());
+    EXPECT_NE(rep.violations[0].message.find("mirror"), std::string::npos) << rep.violations[0].message;
+  }
+  {
+    FabricationModel f = m;
+    auto& corr = f.classes[0].members[0].correspondence;
+    std::swap(corr[0], corr[1]);
+    EXPECT_FALSE(verifyCongruence(f).ok());
+  }
+  {
+    FabricationModel f = m;  // a part moved out of its class's shape
+    const int part = f.classes[2].members.back().part;
+    f.parts[part].points[0] += Vec3(0, 0, 2 * m.toleranceMm);
+    EXPECT_FALSE(verifyCongruence(f).ok());
+  }
+  // In the files: a forged count and a forged translation.
+  testing::TempDir dir;
+  ASSERT_TRUE(writeFabrication(dir.path().string(), m).isOk());
+  nlohmann::json j;
+  {
+    std::ifstream in(dir.file("parts.json"));
+    in >> j;
+  }
+  j["classes"][0]["count"] = j["classes"][0]["count"].get<int>() + 1;
+  j["classes"][1]["members"][0]["translation"][2] =
+      j["classes"][1]["members"][0]["translation"][2].get<double>() + 1.0;
+  testing::writeText(dir.file("parts.json"), j.dump());
+  auto rep = verifyFabrication(dir.path().string());
+  ASSERT_TRUE(rep.isOk());
+  EXPECT_GE(rep->violations.size(), 3u);  // the count, the totals' sum, the placement
+  EXPECT_FALSE(verifyFabrication(dir.file("missing")).isOk());
+}
+
+}  // namespace
+}  // namespace rotpatch::fabrication
