@@ -23,6 +23,7 @@ rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(fabrication_tests
+  ${PROJECT_SOURCE_DIR}/examples/api/verify_congruence_example.cpp
   fabrication/congruence_test.cpp
   fabrication/fabricate_test.cpp
   fabrication/fabrication_io_test.cpp
@@ -36,9 +37,11 @@ rotpatch_warnings(fabrication_tests)
 gtest_discover_tests(fabrication_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/fabricate_cli_test.cpp
   cli/input_rejection_test.cpp
 )
-target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support)
+target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
+  nlohmann_json::nlohmann_json rotpatch_test_support)
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,122 @@
+// `rotpatch fabricate` and `rotpatch verify` (issue 5, item 6): the files they write, exit
+// codes, violations printed, nothing written on bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "examples/generators/sampling.h"
+#include "fabrication/run_input.h"
+#include "tests/support/test_support.h"
+
+namespace rotpatch {
+namespace {
+
+using testing::CommandResult;
+using testing::TempDir;
+
+std::string cli() { return "'" + testing::cliPath() + "'"; }
+
+/// A `rotpatch run` directory of one exact patch (metres).
+void writeRun(const std::string& dir) {
+  fabrication::RunPatch rp;
+  rp.id = 0;
+  rp.nU = 6;
+  rp.nV = 3;
+  MatX3 c(5, 3);
+  c << 4.0, 0, 0, 4.5, 0, 1.2, 4.2, 0, 2.6, 3.2, 0, 3.5, 2.0, 0, 4.0;
+  rp.patch.profile = CubicBSpline(c);
+  rp.patch.angle0 = 0.2;
+  rp.patch.angle1 = 1.5;
+  ASSERT_TRUE(fabrication::writeRunDirectory(dir, fabrication::tessellatePatches({rp}), {rp}).isOk());
+}
+
+TEST(CliFabricate, WritesFabdirAndVerifies) {
+  TempDir tmp;
+  writeRun(tmp.file("run"));
+  CommandResult r = testing::runCommand(cli() + " fabricate run --out fab --units m --frame square "
+                                                "--depth 500 --panels rotational --joint-width 10",
+                                        tmp.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f : {"parts.json", "schedule.csv", "frame.obj", "model.json"})
+    EXPECT_TRUE(std::filesystem::exists(tmp.file(std::string("fab/") + f))) << f;
+  nlohmann::json j;
+  {
+    std::ifstream in(tmp.file("fab/parts.json"));
+    in >> j;
+  }
+  EXPECT_EQ(j["units"], "mm");
+  // frame.obj: one group per class.
+  const std::string obj = testing::readText(tmp.file("fab/frame.obj"));
+  int groups = 0;
+  for (size_t p = obj.find("\ng "); p != std::string::npos; p = obj.find("\ng ", p + 1)) ++groups;
+  EXPECT_EQ(groups, static_cast<int>(j["classes"].size()));
+  // Three rows of panels: three panel classes.
+  int panelClasses = 0;
+  for (const auto& c : j["classes"]) panelClasses += c["kind"] == "panel";
+  EXPECT_EQ(panelClasses, 3);
+
+  r = testing::runCommand(cli() + " verify fab", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ok:"), std::string::npos) << r.out;
+
+  // A forged placement: verify prints the violation naming the part and exits 1.
+  const std::string forged = j["classes"][0]["members"][1]["part"];
+  j["classes"][0]["members"][1]["translation"][0] =
+      j["classes"][0]["members"][1]["translation"][0].get<double>() + 2.0;
+  testing::writeText(tmp.file("fab/parts.json"), j.dump());
+  r = testing::runCommand(cli() + " verify fab", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("violation:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(forged), std::string::npos) << r.out;
+}
+
+TEST(CliFabricate, BadInputIsExitCode2AndWritesNothing) {
+  TempDir tmp;
+  writeRun(tmp.file("run"));
+  for (const std::string& args :
+       {std::string("run --out fab --frame square"),            // no depth
+        std::string("run --out fab --units ft"),                // unknown unit
+        std::string("run --out fab --tol 0"),                   // tolerance too small
+        std::string("missing_dir --out fab"),                   // no input
+        std::string("run --out fab --frame cube --depth 3")}) {  // unknown frame
+    SCOPED_TRACE(args);
+    CommandResult r = testing::runCommand(cli() + " fabricate " + args, tmp.path().string());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("fab")));
+  }
+  CommandResult r = testing::runCommand(cli() + " fabricate run --out fab --scale -2",
+                                        tmp.path().string());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("quadmesh.obj"), std::string::npos) << r.err;
+  r = testing::runCommand(cli() + " verify nowhere", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST(CliFabricate, SharedQuadMeshWithMirrors) {
+  const std::string shared = testing::sharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  TempDir tmp;
+  const std::string mesh = shared + "/data/meshes/dos__quad_dome.obj";
+  CommandResult plain = testing::runCommand(cli() + " -q fabricate '" + mesh + "' --out a --units m",
+                                            tmp.path().string());
+  ASSERT_EQ(plain.exitCode, 0) << plain.err;
+  CommandResult mirror = testing::runCommand(
+      cli() + " -q fabricate '" + mesh + "' --out b --units m --allow-mirror", tmp.path().string());
+  ASSERT_EQ(mirror.exitCode, 0) << mirror.err;
+  auto classes = [&](const std::string& dir) {
+    std::ifstream in(tmp.file(dir + "/parts.json"));
+    nlohmann::json j;
+    in >> j;
+    EXPECT_EQ(j["allow_mirror"], dir == "b");
+    return j["classes"].size();
+  };
+  EXPECT_LE(classes("b"), classes("a"));
+  EXPECT_EQ(testing::runCommand(cli() + " verify b", tmp.path().string()).exitCode, 0);
+}
+
+}  // namespace
+}  // namespace rotpatch
