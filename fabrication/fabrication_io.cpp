@@ -367,9 +367,11 @@ std::string frameObj(const FabricationModel& model) {
           }
           break;
         }
-        case PartKind::kNode:
-          s << "p " << vertex(model.nodes[p.element].position) << "\n";
+        case PartKind::kNode: {
+          const int id = vertex(model.nodes[p.element].position);
+          s << "p " << id << "\n";
           break;
+        }
         default: {
           const Member& mem = model.members[p.element];
           const int a = vertex(mem.ends[0]);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "fabrication/verify.h"
@@ -154,6 +155,52 @@ TEST(Verify, CatchesForgedPlacementsAndCounts) {
   ASSERT_TRUE(rep.isOk());
   EXPECT_GE(rep->violations.size(), 3u);  // the count, the totals' sum, the placement
   EXPECT_FALSE(verifyFabrication(dir.file("missing")).isOk());
+}
+
+}  // namespace
+}  // namespace rotpatch::fabrication
+
+namespace rotpatch::fabrication {
+namespace {
+
+/// Regression: node `p` lines were written around their vertex line, shifting every index.
+TEST(FabricationIo, FrameObjElementsReferenceValidVertices) {
+  const FabricationModel m = sampleModel(FrameType::kDiagonal, false);
+  testing::TempDir dir;
+  ASSERT_TRUE(writeFabrication(dir.path().string(), m).isOk());
+  std::istringstream in(testing::readText(dir.file("frame.obj")));
+  std::string line;
+  int vertices = 0, faces = 0, lines = 0, points = 0, groups = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      double x, y, z;
+      ASSERT_TRUE(static_cast<bool>(ls >> x >> y >> z)) << line;
+      std::string rest;
+      EXPECT_FALSE(static_cast<bool>(ls >> rest)) << line;
+      ++vertices;
+    } else if (tag == "f" || tag == "l" || tag == "p") {
+      int idx, n = 0;
+      while (ls >> idx) {
+        EXPECT_GE(idx, 1) << line;
+        EXPECT_LE(idx, vertices) << line;  // defined before use
+        ++n;
+      }
+      EXPECT_TRUE(ls.eof()) << line;
+      EXPECT_EQ(n, tag == "f" ? 4 : tag == "l" ? 2 : 1) << line;
+      (tag == "f" ? faces : tag == "l" ? lines : points)++;
+    } else if (tag == "g") {
+      ++groups;
+    } else {
+      EXPECT_TRUE(tag.empty() || tag[0] == '#') << line;
+    }
+  }
+  EXPECT_EQ(faces, m.count(PartKind::kPanel));
+  EXPECT_EQ(lines, m.count(PartKind::kBeam) + m.count(PartKind::kWeb));
+  EXPECT_EQ(points, m.count(PartKind::kNode));
+  EXPECT_EQ(groups, static_cast<int>(m.classes.size()));
 }
 
 }  // namespace
