@@ -32,7 +32,7 @@ void run(const char* label, const FabricationInput& in, FrameType frame) {
   o.units = "m";
   o.frame = frame;
   o.depthMm = 800;
-  std::vector<double> t, cpu;
+  std::vector<double> t, cpu, cls;
   FabricationModel last;
   for (int rep = 0; rep < 3; ++rep) {
     const auto a = std::chrono::steady_clock::now();
@@ -46,15 +46,21 @@ void run(const char* label, const FabricationInput& in, FrameType frame) {
       return;
     }
     t.push_back(seconds(a, b));
+    for (const auto& [stage, sec] : m->stageSeconds)
+      if (stage == "classification") cls.push_back(sec);
     last = std::move(m.value());
   }
   std::printf(
       "%-34s frame %-8s %7d panels %7d nodes %7d beams %7d webs -> %5d/%5d/%5d/%5d classes: "
-      "median %.3f s wall (runs %.3f %.3f %.3f), median %.3f s CPU\n",
+      "fabricate() median %.3f s wall (runs %.3f %.3f %.3f), %.3f s CPU; classification stage "
+      "median %.3f s\n",
       label, frameTypeName(frame), last.count(PartKind::kPanel), last.count(PartKind::kNode),
       last.count(PartKind::kBeam), last.count(PartKind::kWeb), last.classCount(PartKind::kPanel),
       last.classCount(PartKind::kNode), last.classCount(PartKind::kBeam),
-      last.classCount(PartKind::kWeb), median(t), t[0], t[1], t[2], median(cpu));
+      last.classCount(PartKind::kWeb), median(t), t[0], t[1], t[2], median(cpu), median(cls));
+  std::printf("  stages of the last run:");
+  for (const auto& [stage, sec] : last.stageSeconds) std::printf(" %s %.3f", stage.c_str(), sec);
+  std::printf("\n");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -76,10 +77,6 @@ Prepared prepare(const ShapeInput& s) {
   return p;
 }
 
-bool sameType(const Prepared& a, const Prepared& b) {
-  return a.n == b.n && a.kind == b.kind && a.cycle == b.cycle && a.fixed == b.fixed &&
-         a.group == b.group;
-}
 
 /// Pairwise distances of a and of b under perm agree within slack (necessary for a rigid motion
 /// within slack / 2). Neighbouring points first: they reject most wrong orderings.
@@ -108,11 +105,20 @@ struct OrderingCache {
   }
 };
 
-Alignment bestPrepared(const ShapeInput& from, const Prepared& pf, const ShapeInput& to,
-                       const Prepared& pt, const std::vector<Ordering>& orderings, double bound) {
+/// Shapes that may be congruent at all: the same number of points and ordering rules.
+bool sameShapeType(const ShapeInput& a, const ShapeInput& b) {
+  if (a.points.size() != b.points.size() || a.ordering != b.ordering) return false;
+  if (a.ordering == OrderingKind::kCycle) return a.cycleLength == b.cycleLength;
+  if (a.ordering == OrderingKind::kStar)
+    return a.fixedCount == b.fixedCount && a.groupSize == b.groupSize;
+  return true;
+}
+
+Alignment bestPrepared(const ShapeInput& from, const ShapeInput& to,
+                       const std::vector<Ordering>& orderings, double bound) {
   Alignment best;
   best.residual = kInf;
-  if (!sameType(pf, pt)) return best;
+  if (!sameShapeType(from, to)) return best;
   const double slack = std::isfinite(bound) ? 2.0 * bound + 1e-9 : kInf;
   for (const auto& o : orderings) {
     if (std::isfinite(slack) && !distancesAgree(from.points, to.points, o.perm, slack)) continue;
@@ -249,9 +255,7 @@ Alignment kabsch(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
 
 Alignment bestAlignment(const ShapeInput& from, const ShapeInput& to, bool allowMirror,
                         double bound) {
-  const Prepared pf = prepare(from), pt = prepare(to);
-  Alignment best =
-      bestPrepared(from, pf, to, pt, admissibleOrderings(from, allowMirror), bound);
+  Alignment best = bestPrepared(from, to, admissibleOrderings(from, allowMirror), bound);
   if (!(best.residual <= bound)) best.valid = best.valid && !std::isfinite(bound);
   return best;
 }
@@ -262,7 +266,15 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   const bool mirror = options.allowMirror;
   OrderingCache orderings;
   std::vector<Prepared> prep(n);
-  for (int i = 0; i < n; ++i) prep[i] = prepare(shapes[i]);
+  // Signatures only for the shapes that are bucketed (item representatives), when needed.
+  std::vector<char> prepared(n, 0);
+  auto sig = [&](int i) -> const Prepared& {
+    if (!prepared[i]) {
+      prep[i] = prepare(shapes[i]);
+      prepared[i] = 1;
+    }
+    return prep[i];
+  };
 
   // Stage 1: units. Shapes of one caller unit (a row) form one item with its first shape as
   // representative; the others are items of their own. Items within kDuplicateMm of an earlier
@@ -270,9 +282,11 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   // group's representative: the agglomeration then runs at tol - margin.
   std::vector<int> itemRep;                 // representative shape of each item
   std::vector<std::vector<int>> itemShapes; // shapes of each item
-  std::vector<Placement> toRep(n);          // item representative -> shape
-  std::vector<std::vector<int>> toRepPerm(n);
+  // Item representative -> shape: the caller's motion where it holds, else an alignment.
+  std::vector<const Placement*> toRep(n, nullptr);
+  std::vector<const std::vector<int>*> toRepPerm(n, nullptr);
   std::vector<double> toRepResidual(n, 0.0);
+  std::deque<Alignment> computedToRep;
   {
     std::unordered_map<int, int> unitItem;
     for (int i = 0; i < n; ++i) {
@@ -300,27 +314,24 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   for (size_t it = 0; it < itemRep.size(); ++it) {
     const int r = itemRep[it];
     for (int s : itemShapes[it]) {
-      if (s == r) {
-        toRepPerm[s].resize(shapes[s].points.size());
-        std::iota(toRepPerm[s].begin(), toRepPerm[s].end(), 0);
-        continue;
-      }
+      if (s == r) continue;
       if (shapes[s].hasUnitPlacement && shapes[s].unitPerm.size() == shapes[s].points.size()) {
         const double res = residualOf(shapes[r].points, shapes[s].points,
                                       shapes[s].unitPlacement, shapes[s].unitPerm);
         if (res <= options.toleranceMm) {
-          toRep[s] = shapes[s].unitPlacement;
-          toRepPerm[s] = shapes[s].unitPerm;
+          toRep[s] = &shapes[s].unitPlacement;
+          toRepPerm[s] = &shapes[s].unitPerm;
           toRepResidual[s] = res;
           unitRadius = std::max(unitRadius, res);
           continue;
         }
       }
-      Alignment a = bestPrepared(shapes[r], prep[r], shapes[s], prep[s],
+      Alignment a = bestPrepared(shapes[r], shapes[s],
                                  orderings.get(shapes[r], mirror), options.toleranceMm);
-      toRep[s] = a.placement;
-      toRepPerm[s] = a.perm;
       toRepResidual[s] = a.valid ? a.residual : kInf;
+      computedToRep.push_back(std::move(a));
+      toRep[s] = &computedToRep.back().placement;
+      toRepPerm[s] = &computedToRep.back().perm;
       unitRadius = std::max(unitRadius, toRepResidual[s]);
     }
   }
@@ -336,11 +347,11 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       const int r = itemRep[it];
       int found = -1;
       Alignment foundA;
-      grid.forNeighbours(prep[r], [&](int g) {
+      grid.forNeighbours(sig(r), [&](int g) {
         if (found >= 0 && g > found) return;
         const int lr = itemRep[groupLeader[g]];
-        if (!sameType(prep[lr], prep[r])) return;
-        Alignment a = bestPrepared(shapes[lr], prep[lr], shapes[r], prep[r],
+        if (!sameShapeType(shapes[lr], shapes[r])) return;
+        Alignment a = bestPrepared(shapes[lr], shapes[r],
                                    orderings.get(shapes[lr], mirror), kDuplicateMm);
         if (a.valid && a.residual <= kDuplicateMm && (found < 0 || g < found)) {
           found = g;
@@ -350,7 +361,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       if (found < 0) {
         found = static_cast<int>(groupLeader.size());
         groupLeader.push_back(static_cast<int>(it));
-        grid.insert(prep[r], found);
+        grid.insert(sig(r), found);
         itemToLeaderPerm[it].resize(shapes[r].points.size());
         std::iota(itemToLeaderPerm[it].begin(), itemToLeaderPerm[it].end(), 0);
       } else {
@@ -377,17 +388,17 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   if (tolA > 0) {
     SignatureGrid grid;
     grid.h = 2.0 * tolA;
-    for (int g = 0; g < G; ++g) grid.insert(prep[groupRep(g)], g);
+    for (int g = 0; g < G; ++g) grid.insert(sig(groupRep(g)), g);
     for (int g = 0; g < G; ++g) {
       const int r = groupRep(g);
-      grid.forNeighbours(prep[r], [&](int h) {
+      grid.forNeighbours(sig(r), [&](int h) {
         if (h <= g) return;
         const int hr = groupRep(h);
-        if (!sameType(prep[r], prep[hr])) return;
-        if (std::abs(prep[r].sigMax - prep[hr].sigMax) > 2 * tolA ||
-            std::abs(prep[r].sigMean - prep[hr].sigMean) > 2 * tolA)
+        if (!sameShapeType(shapes[r], shapes[hr])) return;
+        if (std::abs(sig(r).sigMax - sig(hr).sigMax) > 2 * tolA ||
+            std::abs(sig(r).sigMean - sig(hr).sigMean) > 2 * tolA)
           return;
-        Alignment a = bestPrepared(shapes[r], prep[r], shapes[hr], prep[hr],
+        Alignment a = bestPrepared(shapes[r], shapes[hr],
                                    orderings.get(shapes[r], mirror), tolA);
         if (a.valid && a.residual <= tolA) {
           nbr[g][h] = a.residual;
@@ -537,7 +548,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       if (cached == protoToLeader.end())
         cached = protoToLeader
                      .emplace(g, p == lr ? identity(shapes[p].points.size())
-                                         : bestPrepared(shapes[p], prep[p], shapes[lr], prep[lr],
+                                         : bestPrepared(shapes[p], shapes[lr],
                                                         orderings.get(shapes[p], mirror), kInf))
                      .first;
       Placement pl = cached->second.placement;
@@ -552,7 +563,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
         for (auto& k : perm) k = stepPerm[k];
       };
       if (it != leaderItem) chain(itemToLeader[it], itemToLeaderPerm[it]);
-      if (i != itemRep[it]) chain(toRep[i], toRepPerm[i]);
+      if (i != itemRep[it]) chain(*toRep[i], *toRepPerm[i]);
       if (valid) {
         best.placement = pl;
         best.perm = perm;
@@ -561,7 +572,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       }
     }
     if (!(best.valid && best.residual <= options.toleranceMm)) {
-      Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],
+      Alignment direct = bestPrepared(shapes[p], shapes[i],
                                       orderings.get(shapes[p], mirror), options.toleranceMm);
       if (direct.valid && direct.residual < best.residual) best = std::move(direct);
     }

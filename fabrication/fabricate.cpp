@@ -1,6 +1,7 @@
 #include "fabrication/fabricate.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -235,13 +236,21 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   model.jointWidthMm = options.jointWidthMm;
   model.nodeSetbackMm = options.nodeSetbackMm;
 
+  auto clock = std::chrono::steady_clock::now();
+  auto stage = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    model.stageSeconds.emplace_back(name, std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
   const QuadTopology topo = buildQuadTopology(input.mesh);
   auto rowsOr = buildRowStructure(topo, input);
   if (!rowsOr) return rowsOr.status();
   const RowStructure& rs = *rowsOr;
   std::vector<Vec3> V(input.mesh.points.size());
   for (size_t i = 0; i < V.size(); ++i) V[i] = input.mesh.points[i] * mm;
+  stage("topology");
   StructureParts sp = buildStructure(topo, V, model);
+  stage("structure");
   PanelSurfaceOptions pso;
   pso.type = options.panels;
   pso.jointWidthMm = options.jointWidthMm;
@@ -249,6 +258,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   pso.toleranceMm = options.toleranceMm;
   ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, rs, mm, pso, model));
 
+  stage("surfaces");
   // Parts, in the order panels, nodes, members; their shapes for the classification.
   const int nP = static_cast<int>(model.panels.size());
   const int nN = static_cast<int>(model.nodes.size());
@@ -303,6 +313,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     model.parts[i].row = l.row;
   }
 
+  stage("parts");
   // Rows. Panels: every face strip of a row group, the whole group one unit. Nodes and members:
   // chains of parts whose entities the shift maps to another part's.
   std::vector<int> unitOf(nParts, -1);
@@ -418,6 +429,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     }
   }
 
+  stage("rows");
   // Classification per kind.
   CongruenceOptions co;
   co.toleranceMm = options.toleranceMm;
@@ -430,7 +442,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     kindShapes.reserve(idx.size());
     for (int i : idx) kindShapes.push_back(std::move(shapes[i]));
     if (idx.empty()) continue;
-    const Classification cls = classifyShapes(kindShapes, co);
+    Classification cls = classifyShapes(kindShapes, co);
     for (size_t k = 0; k < idx.size(); ++k) model.parts[idx[k]].points = std::move(kindShapes[k].points);
     kindShapes.clear();
     kindShapes.shrink_to_fit();
@@ -474,16 +486,16 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       const int part = idx[k];
       const int c = base + cls.classOf[k];
       CongruenceClass& cc = model.classes[c];
-      const Alignment& a = cls.alignments[k];
+      Alignment& a = cls.alignments[k];
       ClassMember m;
       m.part = part;
       m.placement.R = a.placement.R * cc.localFrame.R;
       m.placement.t = a.placement.R * cc.localFrame.t + a.placement.t;
-      m.correspondence = a.perm;
       m.residualMm = a.valid && a.perm.size() == cc.prototype.size() &&
                              cc.prototype.size() == model.parts[part].points.size()
                          ? residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm)
                          : std::numeric_limits<double>::infinity();
+      m.correspondence = std::move(a.perm);
       if (!(m.residualMm <= options.toleranceMm)) {
         const Part& p = model.parts[part];
         if (p.rowIndex >= 0) {
@@ -511,6 +523,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
                                     std::to_string(row.row) + " (" + partKindName(row.kind) +
                                     "s) falls into more than one congruence class");
   }
+  stage("classification");
   // Ids: class id and the position in the class.
   for (auto& cc : model.classes)
     for (size_t k = 0; k < cc.members.size(); ++k)
@@ -550,6 +563,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       }
     }
   }
+  stage("labels");
   return model;
 }
 

@@ -11,6 +11,7 @@
 #include <array>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -260,6 +261,11 @@ struct FabricationModel {
   std::vector<Part> parts;      ///< panels, nodes, members (in that order)
   std::vector<CongruenceClass> classes;
   std::vector<Row> rows;
+
+  /// Wall-clock seconds of the stages of fabricate() ("topology", "structure", "surfaces",
+  /// "parts", "rows", "classification", "labels"), in order. Not written to FABDIR (it is not
+  /// deterministic); for benchmarks and progress reports.
+  std::vector<std::pair<std::string, double>> stageSeconds;
 
   /// Parts of a kind.
   int count(PartKind kind) const;
