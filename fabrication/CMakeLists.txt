@@ -15,5 +15,5 @@ add_library(rotpatch_fabrication
 add_library(rotpatch::fabrication ALIAS rotpatch_fabrication)
 target_link_libraries(rotpatch_fabrication
   PUBLIC rotpatch::geometry
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 rotpatch_warnings(rotpatch_fabrication)

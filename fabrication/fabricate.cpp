@@ -1,7 +1,9 @@
 #include "fabrication/fabricate.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -434,15 +436,25 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   CongruenceOptions co;
   co.toleranceMm = options.toleranceMm;
   co.allowMirror = options.allowMirror;
-  for (PartKind kind : {PartKind::kPanel, PartKind::kNode, PartKind::kBeam, PartKind::kWeb}) {
-    std::vector<int> idx;
-    std::vector<ShapeInput> kindShapes;
-    for (int i = 0; i < nParts; ++i)
-      if (model.parts[i].kind == kind) idx.push_back(i);
-    kindShapes.reserve(idx.size());
-    for (int i : idx) kindShapes.push_back(std::move(shapes[i]));
+  // The kinds are independent: classified concurrently, assembled in order (deterministic).
+  const std::array<PartKind, 4> kinds{PartKind::kPanel, PartKind::kNode, PartKind::kBeam,
+                                      PartKind::kWeb};
+  std::array<std::vector<int>, 4> kindIdx;
+  std::array<std::vector<ShapeInput>, 4> kindShapesOf;
+  std::array<std::future<Classification>, 4> kindResult;
+  for (int i = 0; i < nParts; ++i) kindIdx[static_cast<int>(model.parts[i].kind)].push_back(i);
+  for (int q = 0; q < 4; ++q) {
+    if (kindIdx[q].empty()) continue;
+    kindShapesOf[q].reserve(kindIdx[q].size());
+    for (int i : kindIdx[q]) kindShapesOf[q].push_back(std::move(shapes[i]));
+    kindResult[q] = std::async(std::launch::async, [&, q] { return classifyShapes(kindShapesOf[q], co); });
+  }
+  for (int q = 0; q < 4; ++q) {
+    const PartKind kind = kinds[q];
+    const std::vector<int>& idx = kindIdx[q];
     if (idx.empty()) continue;
-    Classification cls = classifyShapes(kindShapes, co);
+    Classification cls = kindResult[q].get();
+    std::vector<ShapeInput>& kindShapes = kindShapesOf[q];
     for (size_t k = 0; k < idx.size(); ++k) model.parts[idx[k]].points = std::move(kindShapes[k].points);
     kindShapes.clear();
     kindShapes.shrink_to_fit();
