@@ -318,7 +318,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       if (shapes[s].hasUnitPlacement && shapes[s].unitPerm.size() == shapes[s].points.size()) {
         const double res = residualOf(shapes[r].points, shapes[s].points,
                                       shapes[s].unitPlacement, shapes[s].unitPerm);
-        if (res <= options.toleranceMm) {
+        if (res <= kDuplicateMm) {  // a tolerance-independent rule (monotonicity)
           toRep[s] = &shapes[s].unitPlacement;
           toRepPerm[s] = &shapes[s].unitPerm;
           toRepResidual[s] = res;

@@ -37,7 +37,8 @@ struct ShapeInput {
   int unit = -1;
   /// Optional: the rigid motion known to take the unit's first shape (lowest index) to this one,
   /// with its correspondence (for example a row's rotation about its patch axis). It is checked
-  /// (the residual is computed) and saves an alignment; a motion that misses is ignored.
+  /// (the residual is computed) and saves an alignment; a motion that misses by more than 1 um
+  /// is ignored (an alignment is computed instead).
   bool hasUnitPlacement = false;
   Placement unitPlacement;
   std::vector<int> unitPerm;

@@ -424,7 +424,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
         ShapeInput& s = shapes[part];
         s.unitPlacement = row.rotation(static_cast<int>(k) - k0);
         const double r = residualOverOrderings(shapes[rep], s, s.unitPlacement, &s.unitPerm);
-        s.hasUnitPlacement = r <= options.toleranceMm;
+        s.hasUnitPlacement = true;  // checked (tolerance-independently) by the classification
         worst = std::max(worst, r);
       }
       row.rotationResidualMm = worst;
