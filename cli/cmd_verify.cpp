@@ -25,9 +25,8 @@ void registerVerify(CLI::App& app) {
     }
     for (const auto& v : rep->violations) std::cout << "violation: " << v.message << "\n";
     std::cout << (rep->ok() ? "ok: " : "FAILED: ") << rep->classesChecked << " classes, "
-              << rep->membersChecked << " members checked, largest residual "
-              << rep->maxResidualMm << " mm, " << rep->violations.size() << " violation(s)"
-              << std::endl;
+              << rep->membersChecked << " members checked, largest residual " << rep->maxResidualMm
+              << " mm, " << rep->violations.size() << " violation(s)" << std::endl;
     exitCode() = rep->ok() ? kExitOk : kExitFailure;
   });
 }

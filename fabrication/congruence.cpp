@@ -77,7 +77,6 @@ Prepared prepare(const ShapeInput& s) {
   return p;
 }
 
-
 /// Pairwise distances of a and of b under perm agree within slack (necessary for a rigid motion
 /// within slack / 2). Neighbouring points first: they reject most wrong orderings.
 bool distancesAgree(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
@@ -135,10 +134,11 @@ Placement compose(const Placement& second, const Placement& first) {
   return p;
 }
 
-double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                  const Placement& pl, const std::vector<int>& perm) {
+double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Placement& pl,
+                  const std::vector<int>& perm) {
   double r = 0.0;
-  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (pl.apply(from[k]) - to[perm[k]]).norm());
+  for (size_t k = 0; k < from.size(); ++k)
+    r = std::max(r, (pl.apply(from[k]) - to[perm[k]]).norm());
   return r;
 }
 
@@ -146,9 +146,7 @@ double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
 struct SignatureGrid {
   double h = 1.0;
   std::unordered_map<long long, std::vector<int>> cells;
-  static long long key(long long a, long long b, int n) {
-    return (a * 1000003LL + b) * 64 + n;
-  }
+  static long long key(long long a, long long b, int n) { return (a * 1000003LL + b) * 64 + n; }
   long long cellOf(double v) const { return static_cast<long long>(std::floor(v / h)); }
   void insert(const Prepared& p, int id) {
     cells[key(cellOf(p.sigMax), cellOf(p.sigMean), p.n)].push_back(id);
@@ -280,8 +278,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   // representative; the others are items of their own. Items within kDuplicateMm of an earlier
   // leader join it. The radius of the resulting groups bounds every member's distance from the
   // group's representative: the agglomeration then runs at tol - margin.
-  std::vector<int> itemRep;                 // representative shape of each item
-  std::vector<std::vector<int>> itemShapes; // shapes of each item
+  std::vector<int> itemRep;                  // representative shape of each item
+  std::vector<std::vector<int>> itemShapes;  // shapes of each item
   // Item representative -> shape: the caller's motion where it holds, else an alignment.
   std::vector<const Placement*> toRep(n, nullptr);
   std::vector<const std::vector<int>*> toRepPerm(n, nullptr);
@@ -316,8 +314,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     for (int s : itemShapes[it]) {
       if (s == r) continue;
       if (shapes[s].hasUnitPlacement && shapes[s].unitPerm.size() == shapes[s].points.size()) {
-        const double res = residualOf(shapes[r].points, shapes[s].points,
-                                      shapes[s].unitPlacement, shapes[s].unitPerm);
+        const double res = residualOf(shapes[r].points, shapes[s].points, shapes[s].unitPlacement,
+                                      shapes[s].unitPerm);
         if (res <= kDuplicateMm) {  // a tolerance-independent rule (monotonicity)
           toRep[s] = &shapes[s].unitPlacement;
           toRepPerm[s] = &shapes[s].unitPerm;
@@ -326,8 +324,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
           continue;
         }
       }
-      Alignment a = bestPrepared(shapes[r], shapes[s],
-                                 orderings.get(shapes[r], mirror), options.toleranceMm);
+      Alignment a =
+          bestPrepared(shapes[r], shapes[s], orderings.get(shapes[r], mirror), options.toleranceMm);
       toRepResidual[s] = a.valid ? a.residual : kInf;
       computedToRep.push_back(std::move(a));
       toRep[s] = &computedToRep.back().placement;
@@ -351,8 +349,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
         if (found >= 0 && g > found) return;
         const int lr = itemRep[groupLeader[g]];
         if (!sameShapeType(shapes[lr], shapes[r])) return;
-        Alignment a = bestPrepared(shapes[lr], shapes[r],
-                                   orderings.get(shapes[lr], mirror), kDuplicateMm);
+        Alignment a =
+            bestPrepared(shapes[lr], shapes[r], orderings.get(shapes[lr], mirror), kDuplicateMm);
         if (a.valid && a.residual <= kDuplicateMm && (found < 0 || g < found)) {
           found = g;
           foundA = std::move(a);
@@ -398,8 +396,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
         if (std::abs(sig(r).sigMax - sig(hr).sigMax) > 2 * tolA ||
             std::abs(sig(r).sigMean - sig(hr).sigMean) > 2 * tolA)
           return;
-        Alignment a = bestPrepared(shapes[r], shapes[hr],
-                                   orderings.get(shapes[r], mirror), tolA);
+        Alignment a = bestPrepared(shapes[r], shapes[hr], orderings.get(shapes[r], mirror), tolA);
         if (a.valid && a.residual <= tolA) {
           nbr[g][h] = a.residual;
           nbr[h][g] = a.residual;
@@ -468,8 +465,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       const double l = linkage(clusters[c], clusters[o], proto);
       if (!(l <= tolA)) continue;
       const int lc = clusters[c].groups.front(), lo = clusters[o].groups.front();
-      queue.push({l, std::min(lc, lo), std::max(lc, lo), c, o, clusters[c].version,
-                  clusters[o].version});
+      queue.push(
+          {l, std::min(lc, lo), std::max(lc, lo), c, o, clusters[c].version, clusters[o].version});
     }
   };
   for (int c = 0; c < G; ++c)
@@ -572,8 +569,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       }
     }
     if (!(best.valid && best.residual <= options.toleranceMm)) {
-      Alignment direct = bestPrepared(shapes[p], shapes[i],
-                                      orderings.get(shapes[p], mirror), options.toleranceMm);
+      Alignment direct =
+          bestPrepared(shapes[p], shapes[i], orderings.get(shapes[p], mirror), options.toleranceMm);
       if (direct.valid && direct.residual < best.residual) best = std::move(direct);
     }
     out.alignments[i] = std::move(best);

@@ -76,9 +76,9 @@ Alignment bestAlignment(const ShapeInput& from, const ShapeInput& to, bool allow
 /// Classes of shapes: per shape its class, per class its prototype shape and, per shape, the
 /// alignment of the prototype to it.
 struct Classification {
-  std::vector<int> classOf;              ///< per shape
-  std::vector<int> prototypes;           ///< per class: the prototype shape
-  std::vector<Alignment> alignments;     ///< per shape: prototype -> shape
+  std::vector<int> classOf;           ///< per shape
+  std::vector<int> prototypes;        ///< per class: the prototype shape
+  std::vector<Alignment> alignments;  ///< per shape: prototype -> shape
   /// Largest distance of a shape of a caller unit from the unit's first shape (mm); infinite if
   /// some shape of a unit could not be aligned to it within the tolerance.
   double unitRadiusMm = 0.0;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <future>
 #include <cmath>
+#include <future>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -55,8 +55,8 @@ Placement frameOf(const Vec3& origin, const Vec3& z, const Vec3& xHint) {
   return f;
 }
 
-double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                     const Placement& p, const std::vector<int>& perm,
+double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Placement& p,
+                     const std::vector<int>& perm,
                      double stopAbove = std::numeric_limits<double>::infinity()) {
   double r2 = 0.0;
   const double stop2 = stopAbove * stopAbove;
@@ -190,8 +190,8 @@ bool shiftKey(const PartKey& k, const RowStructure& rs, PartKey& out) {
     out.b = mapEntity(k.b, k.faceB());
     if (out.b < 0) return false;
   }
-  const bool unordered = k.tag == PartKey::kTopChord || k.tag == PartKey::kBottomChord ||
-                         k.tag == PartKey::kDualChord;
+  const bool unordered =
+      k.tag == PartKey::kTopChord || k.tag == PartKey::kBottomChord || k.tag == PartKey::kDualChord;
   if (unordered && out.a > out.b) std::swap(out.a, out.b);
   return true;
 }
@@ -258,7 +258,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   pso.jointWidthMm = options.jointWidthMm;
   pso.transitionSubdivision = options.transitionSubdivision;
   pso.toleranceMm = options.toleranceMm;
-  ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, rs, mm, pso, model));
+  ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, mm, pso, model));
 
   stage("surfaces");
   // Parts, in the order panels, nodes, members; their shapes for the classification.
@@ -323,8 +323,10 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     std::map<std::pair<int, int>, int> groupUnit;
     for (size_t s = 0; s < rs.strips.size(); ++s) {
       const FaceStrip& strip = rs.strips[s];
-      auto it = groupUnit.emplace(std::make_pair(strip.patch, strip.row),
-                                  static_cast<int>(groupUnit.size())).first;
+      auto it =
+          groupUnit
+              .emplace(std::make_pair(strip.patch, strip.row), static_cast<int>(groupUnit.size()))
+              .first;
       for (int f : strip.faces) unitOf[f] = it->second;
       Row row;
       row.kind = PartKind::kPanel;
@@ -447,7 +449,8 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     if (kindIdx[q].empty()) continue;
     kindShapesOf[q].reserve(kindIdx[q].size());
     for (int i : kindIdx[q]) kindShapesOf[q].push_back(std::move(shapes[i]));
-    kindResult[q] = std::async(std::launch::async, [&, q] { return classifyShapes(kindShapesOf[q], co); });
+    kindResult[q] =
+        std::async(std::launch::async, [&, q] { return classifyShapes(kindShapesOf[q], co); });
   }
   for (int q = 0; q < 4; ++q) {
     const PartKind kind = kinds[q];
@@ -455,7 +458,8 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     if (idx.empty()) continue;
     Classification cls = kindResult[q].get();
     std::vector<ShapeInput>& kindShapes = kindShapesOf[q];
-    for (size_t k = 0; k < idx.size(); ++k) model.parts[idx[k]].points = std::move(kindShapes[k].points);
+    for (size_t k = 0; k < idx.size(); ++k)
+      model.parts[idx[k]].points = std::move(kindShapes[k].points);
     kindShapes.clear();
     kindShapes.shrink_to_fit();
     const int base = static_cast<int>(model.classes.size());
@@ -468,8 +472,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       switch (kind) {
         case PartKind::kPanel: {
           const Panel& p = model.panels[proto.element];
-          cc.localFrame = frameOf(p.centre, p.normal,
-                                  p.surface.corners[1] - p.surface.corners[0]);
+          cc.localFrame = frameOf(p.centre, p.normal, p.surface.corners[1] - p.surface.corners[0]);
           break;
         }
         case PartKind::kNode: {
@@ -494,6 +497,11 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
         cc.prototype.push_back(cc.localFrame.R.transpose() * (q - cc.localFrame.t));
       model.classes.push_back(std::move(cc));
     }
+    {
+      std::vector<int> sizes(cls.prototypes.size(), 0);
+      for (int c : cls.classOf) ++sizes[c];
+      for (size_t c = 0; c < sizes.size(); ++c) model.classes[base + c].members.reserve(sizes[c]);
+    }
     for (size_t k = 0; k < idx.size(); ++k) {
       const int part = idx[k];
       const int c = base + cls.classOf[k];
@@ -503,18 +511,19 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       m.part = part;
       m.placement.R = a.placement.R * cc.localFrame.R;
       m.placement.t = a.placement.R * cc.localFrame.t + a.placement.t;
-      m.residualMm = a.valid && a.perm.size() == cc.prototype.size() &&
-                             cc.prototype.size() == model.parts[part].points.size()
-                         ? residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm)
-                         : std::numeric_limits<double>::infinity();
+      m.residualMm =
+          a.valid && a.perm.size() == cc.prototype.size() &&
+                  cc.prototype.size() == model.parts[part].points.size()
+              ? residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm)
+              : std::numeric_limits<double>::infinity();
       m.correspondence = std::move(a.perm);
       if (!(m.residualMm <= options.toleranceMm)) {
         const Part& p = model.parts[part];
         if (p.rowIndex >= 0) {
           const Row& row = model.rows[p.rowIndex];
           return Status::invalidInput(
-              name + ": row_" + std::to_string(row.patch) + "_" + std::to_string(row.row) +
-              " (" + partKindName(row.kind) + "s, " + layerName(row.layer) +
+              name + ": row_" + std::to_string(row.patch) + "_" + std::to_string(row.row) + " (" +
+              partKindName(row.kind) + "s, " + layerName(row.layer) +
               ") is not one congruence class: a part is " + fmt(m.residualMm) +
               " mm from the row's shape (tolerance " + fmt(options.toleranceMm) + " mm)");
         }
@@ -549,7 +558,8 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       case PartKind::kPanel: {
         const Panel& p = model.panels[proto.element];
         const auto& c = p.surface.corners;
-        for (size_t i = 0; i < c.size(); ++i) d.edgeLengths.push_back((c[(i + 1) % c.size()] - c[i]).norm());
+        for (size_t i = 0; i < c.size(); ++i)
+          d.edgeLengths.push_back((c[(i + 1) % c.size()] - c[i]).norm());
         if (c.size() == 4) d.diagonals = {(c[2] - c[0]).norm(), (c[3] - c[1]).norm()};
         d.area = panelArea(p);
         d.planarityDeviation = p.planarityDeviation;

@@ -277,7 +277,8 @@ std::string modelJson(const FabricationModel& model) {
     jm["end_normals"] = jPoints({m.endNormals[0], m.endNormals[1]});
     jm["length_mm"] = m.length;
     jm["end_cuts"] = json::array();
-    for (const auto& c : m.endCuts) jm["end_cuts"].push_back({{"point", j3(c.point)}, {"normal", j3(c.normal)}});
+    for (const auto& c : m.endCuts)
+      jm["end_cuts"].push_back({{"point", j3(c.point)}, {"normal", j3(c.normal)}});
     jm["end_angles"] = {m.endAngles[0], m.endAngles[1]};
     jm["section_frame"] = jMat(m.sectionFrame);
     jm["twist"] = m.twist;
@@ -347,7 +348,8 @@ std::string frameObj(const FabricationModel& model) {
         case PartKind::kPanel: {
           const Panel& panel = model.panels[p.element];
           const auto& surf = panel.surface;
-          const bool curved = surf.corners.size() == 4 && surf.type != PanelSurfaceType::kBilinear &&
+          const bool curved = surf.corners.size() == 4 &&
+                              surf.type != PanelSurfaceType::kBilinear &&
                               surf.type != PanelSurfaceType::kPlanar;
           if (!curved) {
             std::vector<int> ids;
@@ -359,7 +361,8 @@ std::string frameObj(const FabricationModel& model) {
             constexpr int k = 4;
             std::vector<int> ids;
             for (int b = 0; b <= k; ++b)
-              for (int a = 0; a <= k; ++a) ids.push_back(vertex(surf.point(double(a) / k, double(b) / k)));
+              for (int a = 0; a <= k; ++a)
+                ids.push_back(vertex(surf.point(double(a) / k, double(b) / k)));
             for (int b = 0; b < k; ++b)
               for (int a = 0; a < k; ++a)
                 s << "f " << ids[b * (k + 1) + a] << " " << ids[b * (k + 1) + a + 1] << " "
@@ -410,8 +413,10 @@ std::string scheduleCsv(const FabricationModel& model) {
     else
       s << ",,,";
     s << "," << join(d.edgeLengths) << "," << join(d.diagonals) << ",";
-    if (c.kind == PartKind::kPanel) s << d.area << "," << d.planarityDeviation;
-    else s << ",";
+    if (c.kind == PartKind::kPanel)
+      s << d.area << "," << d.planarityDeviation;
+    else
+      s << ",";
     s << "," << join(d.memberAngles, kDeg) << "," << c.maxResidualMm << "\n";
   }
   return s.str();
@@ -487,7 +492,8 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
       c.prototype = r.points(jc["prototype"]["points"]);
     else
       r.fail("class " + c.id + " has no prototype points");
-    if (!jc.contains("members") || !jc["members"].is_array()) r.fail("class " + c.id + " has no members");
+    if (!jc.contains("members") || !jc["members"].is_array())
+      r.fail("class " + c.id + " has no members");
     for (const auto& jm : jc.value("members", json::array())) {
       ClassMember m;
       const std::string pid = r.str(jm, "part");
@@ -521,11 +527,13 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
   model.inputUnitMm = m.num(mj, "input_unit_mm");
   model.scale = m.num(mj, "scale");
   const std::string frame = m.str(mj, "frame");
-  model.frame = frame == "square" ? FrameType::kSquare
-                                  : frame == "diagonal" ? FrameType::kDiagonal : FrameType::kNone;
+  model.frame = frame == "square"     ? FrameType::kSquare
+                : frame == "diagonal" ? FrameType::kDiagonal
+                                      : FrameType::kNone;
   model.depthMm = m.num(mj, "depth_mm");
   model.diagonals = m.boolean(mj, "diagonals");
-  model.panelType = m.str(mj, "panels") == "rotational" ? PanelType::kRotational : PanelType::kBilinear;
+  model.panelType =
+      m.str(mj, "panels") == "rotational" ? PanelType::kRotational : PanelType::kBilinear;
   model.jointWidthMm = m.num(mj, "joint_width_mm");
   model.nodeSetbackMm = m.num(mj, "node_setback_mm");
   for (const auto& jp : mj.value("panel_list", json::array())) {
@@ -548,7 +556,8 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
       p.surface.axisDir = m.vec(js, "axis_direction");
       const auto cps = m.points(js.value("profile_control_points", json::array()));
       p.surface.profileControlPoints.resize(static_cast<int>(cps.size()), 3);
-      for (size_t i = 0; i < cps.size(); ++i) p.surface.profileControlPoints.row(i) = cps[i].transpose();
+      for (size_t i = 0; i < cps.size(); ++i)
+        p.surface.profileControlPoints.row(i) = cps[i].transpose();
       p.surface.angle0 = m.num(js, "angle0");
       p.surface.angle1 = m.num(js, "angle1");
       const auto ur = m.nums(js.value("u_range", json::array()));

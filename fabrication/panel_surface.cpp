@@ -111,10 +111,19 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
         } else if (b == 0 || a == n || b == n || a == 0) {
           // Edge k of the face and the local parameter along it from corner k.
           int k, tau;
-          if (b == 0) { k = 0; tau = a; }
-          else if (a == n) { k = 1; tau = b; }
-          else if (b == n) { k = 2; tau = n - a; }
-          else { k = 3; tau = n - b; }
+          if (b == 0) {
+            k = 0;
+            tau = a;
+          } else if (a == n) {
+            k = 1;
+            tau = b;
+          } else if (b == n) {
+            k = 2;
+            tau = n - a;
+          } else {
+            k = 3;
+            tau = n - b;
+          }
           const int e = topo.faceEdges[f][k];
           const int global = c[k] == topo.edges[e][0] ? tau : n - tau;
           auto it = edgeId.find({e, global});
@@ -246,8 +255,7 @@ double panelArea(const Panel& panel) {
   return area;
 }
 
-Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& input,
-                          const RowStructure& rows, double mmPerUnit,
+Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& input, double mmPerUnit,
                           const PanelSurfaceOptions& options, FabricationModel& model) {
   const int nF = static_cast<int>(topo.faces.size());
   for (int f = 0; f < nF; ++f)
@@ -257,8 +265,9 @@ Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& inpu
     for (int f = 0; f < nF; ++f) {
       Panel& panel = model.panels[f];
       if (panel.surface.corners.size() != 4) continue;
-      const RunPatch* rp =
-          input.facePatch.empty() || input.facePatch[f] < 0 ? nullptr : input.findPatch(input.facePatch[f]);
+      const RunPatch* rp = input.facePatch.empty() || input.facePatch[f] < 0
+                               ? nullptr
+                               : input.findPatch(input.facePatch[f]);
       if (!rp || rp->nU <= 0 || rp->nV <= 0) {
         smooth.push_back(f);
         continue;
@@ -306,7 +315,6 @@ Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& inpu
     const int n = std::max(2, options.transitionSubdivision + options.transitionSubdivision % 2);
     if (!smooth.empty()) smoothTransitionPanels(topo, smooth, n, model);
   }
-  (void)rows;
   const double h = 0.5 * options.jointWidthMm;
   for (int f = 0; f < nF; ++f) {
     Panel& p = model.panels[f];

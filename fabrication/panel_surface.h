@@ -4,7 +4,8 @@
 // surface of revolution; transition faces: a smooth grid from third-order Laplacian smoothing on
 // a finer mesh), with each panel's planarity deviation and joint outline.
 
-#include "fabrication/rows.h"
+#include "fabrication/quad_topology.h"
+#include "fabrication/run_input.h"
 #include "fabrication/structure.h"
 
 namespace rotpatch::fabrication {
@@ -12,7 +13,7 @@ namespace rotpatch::fabrication {
 /// Options of the panel surfaces.
 struct PanelSurfaceOptions {
   PanelType type = PanelType::kBilinear;
-  double jointWidthMm = 0.0;     ///< edges offset inward by half of it
+  double jointWidthMm = 0.0;  ///< edges offset inward by half of it
   /// Faces are subdivided n x n for the smoothing of transition faces (even, >= 2).
   int transitionSubdivision = 4;
   /// A fixed face's corners must lie within this distance of its patch (mm).
@@ -24,8 +25,8 @@ struct PanelSurfaceOptions {
 /// data, and every face of a mesh without rows, get smoothed grids. Error (kInvalidInput): a
 /// fixed face whose corners are not on its patch.
 Status buildPanelSurfaces(const QuadTopology& topology, const FabricationInput& input,
-                          const RowStructure& rows, double mmPerUnit,
-                          const PanelSurfaceOptions& options, FabricationModel& model);
+                          double mmPerUnit, const PanelSurfaceOptions& options,
+                          FabricationModel& model);
 
 /// Largest distance of the points from their least-squares plane.
 double planarityDeviation(const std::vector<Vec3>& points);

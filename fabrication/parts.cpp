@@ -44,9 +44,8 @@ void finishMember(Member& m, double setbackMm) {
   m.sectionFrame.col(2) = z;
   const Vec3 n0 = m.endNormals[0] - m.endNormals[0].dot(x) * x;
   const Vec3 n1 = m.endNormals[1] - m.endNormals[1].dot(x) * x;
-  m.twist = (n0.norm() > 1e-12 && n1.norm() > 1e-12)
-                ? std::atan2(x.dot(n0.cross(n1)), n0.dot(n1))
-                : 0.0;
+  m.twist =
+      (n0.norm() > 1e-12 && n1.norm() > 1e-12) ? std::atan2(x.dot(n0.cross(n1)), n0.dot(n1)) : 0.0;
 }
 
 }  // namespace

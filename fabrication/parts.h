@@ -17,33 +17,33 @@ namespace rotpatch::fabrication {
 /// a row maps the entities and so the part to its image (rows.h).
 struct PartKey {
   enum Tag {
-    kPanel,           ///< a: face
-    kTopNode,         ///< a: vertex
-    kBottomNode,      ///< a: vertex (square frames)
-    kFaceNode,        ///< a: face (diagonal frames)
-    kTopChord,        ///< a, b: vertices, unordered
-    kBottomChord,     ///< a, b: vertices, unordered (square frames)
-    kDualChord,       ///< a, b: faces, unordered (diagonal frames)
-    kVertical,        ///< a: vertex
-    kDiagonal,        ///< a: top vertex, b: vertex of the bottom node
-    kFaceWeb,         ///< a: face (bottom node), b: vertex
+    kPanel,        ///< a: face
+    kTopNode,      ///< a: vertex
+    kBottomNode,   ///< a: vertex (square frames)
+    kFaceNode,     ///< a: face (diagonal frames)
+    kTopChord,     ///< a, b: vertices, unordered
+    kBottomChord,  ///< a, b: vertices, unordered (square frames)
+    kDualChord,    ///< a, b: faces, unordered (diagonal frames)
+    kVertical,     ///< a: vertex
+    kDiagonal,     ///< a: top vertex, b: vertex of the bottom node
+    kFaceWeb,      ///< a: face (bottom node), b: vertex
   };
   Tag tag = kPanel;
   int a = -1, b = -1;
-  bool faceA() const { return tag == kPanel || tag == kFaceNode || tag == kDualChord || tag == kFaceWeb; }
+  bool faceA() const {
+    return tag == kPanel || tag == kFaceNode || tag == kDualChord || tag == kFaceWeb;
+  }
   bool faceB() const { return tag == kDualChord; }
   bool operator==(const PartKey& o) const { return tag == o.tag && a == o.a && b == o.b; }
-  bool operator<(const PartKey& o) const {
-    return std::tie(tag, a, b) < std::tie(o.tag, o.a, o.b);
-  }
+  bool operator<(const PartKey& o) const { return std::tie(tag, a, b) < std::tie(o.tag, o.a, o.b); }
 };
 
 /// The structure before classification: the model's panels (corners, normals), nodes and
 /// members, plus what the classification and the rows need per node and member.
 struct StructureParts {
-  std::vector<Vec3> vertices;              ///< mesh vertices, mm
+  std::vector<Vec3> vertices;  ///< mesh vertices, mm
   std::vector<PartKey> nodeKeys, memberKeys;
-  std::vector<int> nodeFixed, nodeGroup;   ///< per node: star ordering (congruence.h)
+  std::vector<int> nodeFixed, nodeGroup;  ///< per node: star ordering (congruence.h)
 };
 
 /// Fills model.panels (vertices, centre, normal; surfaces are set by panel_surface.h),

@@ -12,8 +12,8 @@ namespace rotpatch::fabrication {
 /// Adjacency of a manifold, consistently oriented polygon soup (see repairAndValidate).
 struct QuadTopology {
   int numVertices = 0;
-  std::vector<std::vector<int>> faces;           ///< corners, counter-clockwise from the front
-  std::vector<std::array<int, 2>> edges;         ///< vertex pairs, first < second
+  std::vector<std::vector<int>> faces;    ///< corners, counter-clockwise from the front
+  std::vector<std::array<int, 2>> edges;  ///< vertex pairs, first < second
   /// Per edge: the face on each side, the first the one in which the edge runs from edges[e][0]
   /// to edges[e][1]; -1 for the missing side of a boundary edge (either slot).
   std::vector<std::array<int, 2>> edgeFaces;
@@ -26,7 +26,7 @@ struct QuadTopology {
   /// boundary gap of a boundary vertex, always last).
   std::vector<std::vector<int>> starFaces;
   std::vector<bool> boundary;
-  std::vector<std::vector<int>> vertexFaces;     ///< incident faces, sorted
+  std::vector<std::vector<int>> vertexFaces;  ///< incident faces, sorted
 
   /// The edge between two vertices, or -1.
   int edgeOf(int a, int b) const;

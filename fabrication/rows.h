@@ -39,7 +39,6 @@ struct RowStructure {
 /// Orders the faces of every row group into a strip and builds the shift maps. Errors
 /// (kInvalidInput, naming `name`): a row that is not a strip of quads, rows of a patch that do
 /// not stack consistently.
-Result<RowStructure> buildRowStructure(const QuadTopology& topology,
-                                       const FabricationInput& input);
+Result<RowStructure> buildRowStructure(const QuadTopology& topology, const FabricationInput& input);
 
 }  // namespace rotpatch::fabrication

@@ -134,13 +134,13 @@ Result<FabricationInput> makeFabricationInput(PolygonSoup soup, std::vector<RunP
     if (in.facePatch[f] >= 0 && !in.patches.empty()) {
       const RunPatch* rp = in.findPatch(in.facePatch[f]);
       if (!rp)
-        return Status::invalidInput(name + ": group row_" + std::to_string(in.facePatch[f]) +
-                                    "_" + std::to_string(in.faceRow[f]) +
+        return Status::invalidInput(name + ": group row_" + std::to_string(in.facePatch[f]) + "_" +
+                                    std::to_string(in.faceRow[f]) +
                                     " names a patch that patches.json does not list");
       if (in.faceRow[f] >= rp->nV)
-        return Status::invalidInput(name + ": group row_" + std::to_string(in.facePatch[f]) +
-                                    "_" + std::to_string(in.faceRow[f]) + " is beyond n_v = " +
-                                    std::to_string(rp->nV));
+        return Status::invalidInput(name + ": group row_" + std::to_string(in.facePatch[f]) + "_" +
+                                    std::to_string(in.faceRow[f]) +
+                                    " is beyond n_v = " + std::to_string(rp->nV));
     }
   return in;
 }
@@ -198,13 +198,14 @@ PolygonSoup tessellatePatches(const std::vector<RunPatch>& patches, double merge
     const int cols = periodicU ? rp.nU : rp.nU + 1;
     std::vector<int> id((rp.nV + 1) * cols);
     for (int j = 0; j <= rp.nV; ++j)
-      for (int i = 0; i < cols; ++i) id[j * cols + i] = vertexOf(G.row(j * (rp.nU + 1) + i).transpose());
+      for (int i = 0; i < cols; ++i)
+        id[j * cols + i] = vertexOf(G.row(j * (rp.nU + 1) + i).transpose());
     for (int j = 0; j < rp.nV; ++j)
       for (int i = 0; i < rp.nU; ++i) {
         const int i1 = periodicU ? (i + 1) % rp.nU : i + 1;
-        soup.addFace({id[j * cols + i], id[j * cols + i1], id[(j + 1) * cols + i1],
-                      id[(j + 1) * cols + i]},
-                     "row_" + std::to_string(rp.id) + "_" + std::to_string(j));
+        soup.addFace(
+            {id[j * cols + i], id[j * cols + i1], id[(j + 1) * cols + i1], id[(j + 1) * cols + i]},
+            "row_" + std::to_string(rp.id) + "_" + std::to_string(j));
       }
   }
   return soup;
@@ -228,7 +229,8 @@ Status writeRunDirectory(const std::string& dir, const PolygonSoup& quadMesh,
     p["angle1"] = rp.patch.angle1;
     p["profile_control_points"] = nlohmann::json::array();
     const MatX3& cp = rp.patch.profile.controlPoints();
-    for (int i = 0; i < cp.rows(); ++i) p["profile_control_points"].push_back({cp(i, 0), cp(i, 1), cp(i, 2)});
+    for (int i = 0; i < cp.rows(); ++i)
+      p["profile_control_points"].push_back({cp(i, 0), cp(i, 1), cp(i, 2)});
     p["n_u"] = rp.nU;
     p["n_v"] = rp.nV;
     j["patches"].push_back(p);

@@ -22,12 +22,12 @@ struct RunPatch {
 /// A quad mesh with its rows: faceRow / facePatch from the `g row_<patch>_<row>` groups (-1 for
 /// `g transition` faces and for meshes without such groups).
 struct FabricationInput {
-  std::string name;                 ///< the file or directory named in messages
-  PolygonSoup mesh;                 ///< repaired and validated, input units
-  std::vector<int> facePatch;       ///< per face: patch id or -1
-  std::vector<int> faceRow;         ///< per face: row (profile index) or -1
-  std::vector<bool> faceTransition; ///< per face: in a `g transition` group
-  std::vector<RunPatch> patches;    ///< from patches.json (empty if absent)
+  std::string name;                  ///< the file or directory named in messages
+  PolygonSoup mesh;                  ///< repaired and validated, input units
+  std::vector<int> facePatch;        ///< per face: patch id or -1
+  std::vector<int> faceRow;          ///< per face: row (profile index) or -1
+  std::vector<bool> faceTransition;  ///< per face: in a `g transition` group
+  std::vector<RunPatch> patches;     ///< from patches.json (empty if absent)
   /// The patch with this id, or nullptr.
   const RunPatch* findPatch(int id) const;
 };

@@ -32,7 +32,6 @@ int addNode(FabricationModel& model, StructureParts& sp, Layer layer, int source
   return static_cast<int>(model.nodes.size()) - 1;
 }
 
-
 }  // namespace
 
 void addSpaceFrame(const QuadTopology& topo, FabricationModel& model, StructureParts& sp) {

@@ -9,48 +9,66 @@ namespace rotpatch::fabrication {
 
 const char* partKindName(PartKind kind) {
   switch (kind) {
-    case PartKind::kPanel: return "panel";
-    case PartKind::kNode: return "node";
-    case PartKind::kBeam: return "beam";
-    case PartKind::kWeb: return "web";
+    case PartKind::kPanel:
+      return "panel";
+    case PartKind::kNode:
+      return "node";
+    case PartKind::kBeam:
+      return "beam";
+    case PartKind::kWeb:
+      return "web";
   }
   return "?";
 }
 
 const char* partKindPrefix(PartKind kind) {
   switch (kind) {
-    case PartKind::kPanel: return "P";
-    case PartKind::kNode: return "N";
-    case PartKind::kBeam: return "B";
-    case PartKind::kWeb: return "W";
+    case PartKind::kPanel:
+      return "P";
+    case PartKind::kNode:
+      return "N";
+    case PartKind::kBeam:
+      return "B";
+    case PartKind::kWeb:
+      return "W";
   }
   return "?";
 }
 
 const char* layerName(Layer layer) {
   switch (layer) {
-    case Layer::kTop: return "top";
-    case Layer::kBottom: return "bottom";
-    case Layer::kWeb: return "web";
+    case Layer::kTop:
+      return "top";
+    case Layer::kBottom:
+      return "bottom";
+    case Layer::kWeb:
+      return "web";
   }
   return "?";
 }
 
 const char* panelSurfaceTypeName(PanelSurfaceType type) {
   switch (type) {
-    case PanelSurfaceType::kPlanar: return "planar";
-    case PanelSurfaceType::kBilinear: return "bilinear";
-    case PanelSurfaceType::kRotational: return "rotational";
-    case PanelSurfaceType::kGrid: return "grid";
+    case PanelSurfaceType::kPlanar:
+      return "planar";
+    case PanelSurfaceType::kBilinear:
+      return "bilinear";
+    case PanelSurfaceType::kRotational:
+      return "rotational";
+    case PanelSurfaceType::kGrid:
+      return "grid";
   }
   return "?";
 }
 
 const char* frameTypeName(FrameType type) {
   switch (type) {
-    case FrameType::kNone: return "none";
-    case FrameType::kSquare: return "square";
-    case FrameType::kDiagonal: return "diagonal";
+    case FrameType::kNone:
+      return "none";
+    case FrameType::kSquare:
+      return "square";
+    case FrameType::kDiagonal:
+      return "diagonal";
   }
   return "?";
 }
@@ -79,8 +97,8 @@ Vec3 PanelSurface::point(double s, double t) const {
       const int a = std::min(n - 1, static_cast<int>(x)), b = std::min(n - 1, static_cast<int>(y));
       const double fx = x - a, fy = y - b;
       auto g = [&](int i, int j) { return grid[static_cast<size_t>(j * gridSize + i)]; };
-      return (1 - fx) * (1 - fy) * g(a, b) + fx * (1 - fy) * g(a + 1, b) + fx * fy * g(a + 1, b + 1) +
-             (1 - fx) * fy * g(a, b + 1);
+      return (1 - fx) * (1 - fy) * g(a, b) + fx * (1 - fy) * g(a + 1, b) +
+             fx * fy * g(a + 1, b + 1) + (1 - fx) * fy * g(a, b + 1);
     }
     default:
       return w0 * corners[0] + w1 * corners[1] + w2 * corners[2] + w3 * corners[3];

@@ -8,13 +8,12 @@
 // Coordinates are in millimetres in the structure's frame (the input's frame scaled by the unit
 // factor and --scale). Indices refer to the vectors of FabricationModel.
 
+#include <Eigen/Geometry>
 #include <array>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "geometry/mesh.h"
 
@@ -64,15 +63,15 @@ struct PanelSurface {
   PanelSurfaceType type = PanelSurfaceType::kBilinear;
   std::vector<Vec3> corners;  ///< mm
   // kRotational
-  Vec3 axisPoint = Vec3::Zero();  ///< mm
-  Vec3 axisDir = Vec3::UnitZ();   ///< unit
-  MatX3 profileControlPoints;     ///< mm, #m x 3
+  Vec3 axisPoint = Vec3::Zero();      ///< mm
+  Vec3 axisDir = Vec3::UnitZ();       ///< unit
+  MatX3 profileControlPoints;         ///< mm, #m x 3
   double angle0 = 0.0, angle1 = 0.0;  ///< radians
   double u0 = 0.0, u1 = 1.0, v0 = 0.0, v1 = 1.0;
-  std::vector<Vec2> cornerUV;     ///< per corner, (u, v) of the patch
+  std::vector<Vec2> cornerUV;  ///< per corner, (u, v) of the patch
   // kGrid
   int gridSize = 0;
-  std::vector<Vec3> grid;         ///< mm, gridSize^2 points
+  std::vector<Vec3> grid;  ///< mm, gridSize^2 points
 
   /// The point at bilinear parameter (s, t) in [0, 1]^2 of the corners (quads only; for
   /// kRotational the patch point at the bilinear interpolation of cornerUV, for kGrid bilinear
@@ -82,11 +81,11 @@ struct PanelSurface {
 
 /// A panel: one face of the quad mesh.
 struct Panel {
-  int face = -1;               ///< face of the input mesh
-  std::vector<int> vertices;   ///< top nodes at its corners (indices into nodes), in order
+  int face = -1;              ///< face of the input mesh
+  std::vector<int> vertices;  ///< top nodes at its corners (indices into nodes), in order
   PanelSurface surface;
-  Vec3 normal = Vec3::UnitZ(); ///< unit normal of the corners' least-squares plane, front side
-  Vec3 centre = Vec3::Zero();  ///< centroid of the corners, mm
+  Vec3 normal = Vec3::UnitZ();  ///< unit normal of the corners' least-squares plane, front side
+  Vec3 centre = Vec3::Zero();   ///< centroid of the corners, mm
   /// Largest distance of the surface (corners and a 5 x 5 sample grid) from its least-squares
   /// plane, mm.
   double planarityDeviation = 0.0;
@@ -94,7 +93,7 @@ struct Panel {
   /// width, in the plane at the corner normal to `normal` (equal to `surface.corners` for a zero
   /// joint width).
   std::vector<Vec3> jointOutline;
-  bool transition = false;     ///< a transition face (not on a patch row)
+  bool transition = false;  ///< a transition face (not on a patch row)
 };
 
 /// A node: a vertex of the top layer or of the bottom layer.
@@ -108,14 +107,14 @@ struct Node {
   /// The members meeting here (indices into FabricationModel::members), in counter-clockwise
   /// order about `normal`.
   std::vector<int> members;
-  bool boundary = false;         ///< on the boundary of the mesh (top nodes)
+  bool boundary = false;  ///< on the boundary of the mesh (top nodes)
 };
 
 /// The cut plane at one end of a member: points x with (x - point) . normal = 0; `normal` points
 /// away from the member's body.
 struct EndCut {
-  Vec3 point = Vec3::Zero();   ///< mm
-  Vec3 normal = Vec3::UnitX(); ///< unit
+  Vec3 point = Vec3::Zero();    ///< mm
+  Vec3 normal = Vec3::UnitX();  ///< unit
 };
 
 /// A straight member between two nodes: a top or bottom chord (kBeam) or a web (kWeb).
@@ -126,7 +125,7 @@ struct Member {
   std::array<Vec3, 2> ends;         ///< node positions, mm
   /// The node normals at the two ends (unit): they orient the member's section.
   std::array<Vec3, 2> endNormals;
-  double length = 0.0;              ///< mm
+  double length = 0.0;  ///< mm
   /// The end-cut planes at both nodes: they contain the node's normal line and are normal to the
   /// member's direction projected on the node's tangent plane, at FrameOptions::nodeSetbackMm
   /// from the node.
@@ -143,15 +142,15 @@ struct Member {
 
 /// What a part is, and where it is.
 struct Part {
-  std::string id;            ///< "P-<class>-<n>", "N-...", "B-...", "W-..." (stable)
+  std::string id;  ///< "P-<class>-<n>", "N-...", "B-...", "W-..." (stable)
   PartKind kind = PartKind::kPanel;
   Layer layer = Layer::kTop;
-  int element = -1;          ///< index into panels, nodes or members (by kind)
-  int classIndex = -1;       ///< index into FabricationModel::classes
-  int patch = -1;            ///< patch of the pipeline, -1 where unknown
-  int row = -1;              ///< row of that patch (profile index v), -1 where unknown
-  int position = -1;         ///< position along its row (0, 1, ...), -1 where unknown
-  int rowIndex = -1;         ///< index into FabricationModel::rows, -1 if in none
+  int element = -1;     ///< index into panels, nodes or members (by kind)
+  int classIndex = -1;  ///< index into FabricationModel::classes
+  int patch = -1;       ///< patch of the pipeline, -1 where unknown
+  int row = -1;         ///< row of that patch (profile index v), -1 where unknown
+  int position = -1;    ///< position along its row (0, 1, ...), -1 where unknown
+  int rowIndex = -1;    ///< index into FabricationModel::rows, -1 if in none
   /// The points that define the part, mm (issue 5, item 6): a panel's corners in order and, for
   /// curved surfaces (rotational, grid), the 3 x 3 grid of surface points (row-major, as in
   /// PanelSurface::point at s, t in {0, 1/2, 1}); a node's position followed by the points
@@ -163,22 +162,22 @@ struct Part {
 /// A member of a congruence class: the part and the rigid motion that takes the class prototype
 /// (in its local frame) to it.
 struct ClassMember {
-  int part = -1;                   ///< index into FabricationModel::parts
+  int part = -1;  ///< index into FabricationModel::parts
   Placement placement;
   /// correspondence[k]: the index of the part's point that prototype point k goes to.
   std::vector<int> correspondence;
-  double residualMm = 0.0;         ///< largest distance |placement(prototype_k) - point|, mm
+  double residualMm = 0.0;  ///< largest distance |placement(prototype_k) - point|, mm
 };
 
 /// Key dimensions of a class prototype (issue 5, item 5), mm and radians.
 struct ClassDimensions {
-  std::vector<double> edgeLengths;  ///< panels: corner to corner, in order
-  std::vector<double> diagonals;    ///< panels (quads): 0-2, 1-3
-  double area = 0.0;                ///< panels: mm^2 (of the surface)
-  double planarityDeviation = 0.0;  ///< panels, mm
-  double length = 0.0;              ///< members, mm
+  std::vector<double> edgeLengths;    ///< panels: corner to corner, in order
+  std::vector<double> diagonals;      ///< panels (quads): 0-2, 1-3
+  double area = 0.0;                  ///< panels: mm^2 (of the surface)
+  double planarityDeviation = 0.0;    ///< panels, mm
+  double length = 0.0;                ///< members, mm
   std::array<double, 2> endAngles{};  ///< members, radians
-  double twist = 0.0;               ///< members, radians
+  double twist = 0.0;                 ///< members, radians
   /// Nodes: angles between consecutive members (in order), radians; then each member's angle to
   /// the node normal in `memberNormalAngles`.
   std::vector<double> memberAngles;
@@ -188,7 +187,7 @@ struct ClassDimensions {
 /// A congruence class: parts of one kind that are one shape within the tolerance, proven by a
 /// rigid alignment of each member to the prototype (issue 5, item 2).
 struct CongruenceClass {
-  std::string id;         ///< "P-<n>", "N-<n>", "B-<n>", "W-<n>" (stable)
+  std::string id;  ///< "P-<n>", "N-<n>", "B-<n>", "W-<n>" (stable)
   PartKind kind = PartKind::kPanel;
   int prototypePart = -1;  ///< the part the prototype was taken from
   /// The prototype's points in its local frame (mm): origin and axes as in `localFrame`.
@@ -210,14 +209,14 @@ struct Row {
   PartKind kind = PartKind::kPanel;
   Layer layer = Layer::kTop;
   int patch = -1;
-  int row = -1;                 ///< the profile index of the faces it derives from
-  std::vector<int> parts;       ///< indices into parts, in order along the arc
-  bool closed = false;          ///< the last element is followed by the first
-  int classIndex = -1;          ///< the one class all its parts belong to
-  bool hasRotation = false;     ///< the patch's axis is known (patches.json)
+  int row = -1;                   ///< the profile index of the faces it derives from
+  std::vector<int> parts;         ///< indices into parts, in order along the arc
+  bool closed = false;            ///< the last element is followed by the first
+  int classIndex = -1;            ///< the one class all its parts belong to
+  bool hasRotation = false;       ///< the patch's axis is known (patches.json)
   Vec3 axisPoint = Vec3::Zero();  ///< mm
   Vec3 axisDir = Vec3::UnitZ();   ///< unit
-  double stepAngle = 0.0;       ///< radians, element i to i + 1
+  double stepAngle = 0.0;         ///< radians, element i to i + 1
   /// Largest distance between the points of element i + k and the rotated points of element i
   /// (from one element, the first of its class unit, to every other), mm.
   double rotationResidualMm = 0.0;
@@ -244,13 +243,13 @@ const char* panelTypeName(PanelType type);
 /// Everything `rotpatch fabricate` computes, in millimetres.
 struct FabricationModel {
   std::string units = "mm";
-  double inputUnitMm = 1.0;   ///< millimetres per input unit (m: 1000, cm: 10, mm: 1)
-  double scale = 1.0;         ///< --scale, applied on top of the unit
+  double inputUnitMm = 1.0;  ///< millimetres per input unit (m: 1000, cm: 10, mm: 1)
+  double scale = 1.0;        ///< --scale, applied on top of the unit
   double toleranceMm = 0.5;
   bool allowMirror = false;
   FrameType frame = FrameType::kNone;
   double depthMm = 0.0;
-  bool diagonals = false;     ///< square frames: diagonal webs in each side
+  bool diagonals = false;  ///< square frames: diagonal webs in each side
   PanelType panelType = PanelType::kBilinear;
   double jointWidthMm = 0.0;
   double nodeSetbackMm = 0.0;

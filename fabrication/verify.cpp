@@ -38,7 +38,8 @@ double checkPlacement(const std::vector<Vec3>& prototype, const std::vector<Vec3
       !placement.t.allFinite())
     return -1.0;
   double r = 0.0;
-  for (size_t k = 0; k < part.size(); ++k) r = std::max(r, (placement.apply(prototype[k]) - part[k]).norm());
+  for (size_t k = 0; k < part.size(); ++k)
+    r = std::max(r, (placement.apply(prototype[k]) - part[k]).norm());
   return r;
 }
 
@@ -63,8 +64,8 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
       seen[m.part]++;
       const std::string where = "class " + c.id + ", part " + p.id + ": ";
       if (p.kind != c.kind)
-        add(c.id, p.id, where + "a " + partKindName(p.kind) + " in a class of " +
-                            partKindName(c.kind) + "s");
+        add(c.id, p.id,
+            where + "a " + partKindName(p.kind) + " in a class of " + partKindName(c.kind) + "s");
       if (p.classIndex != static_cast<int>(ci))
         add(c.id, p.id, where + "the part names another class");
       if (c.prototype.size() != p.points.size() || m.correspondence.size() != p.points.size()) {
@@ -86,8 +87,10 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
         continue;
       }
       if (R.determinant() < 0 && !model.allowMirror) {
-        add(c.id, p.id, where + "the placement is a mirror image (det R = -1) but mirrors are "
-                                "not allowed");
+        add(c.id, p.id,
+            where +
+                "the placement is a mirror image (det R = -1) but mirrors are "
+                "not allowed");
         continue;
       }
       double size = 0.0;
@@ -97,11 +100,13 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
         r = std::max(r, (m.placement.apply(c.prototype[k]) - p.points[m.correspondence[k]]).norm());
       rep.maxResidualMm = std::max(rep.maxResidualMm, r);
       if (!(r <= tol + slackFor(size)))
-        add(c.id, p.id, where + "the placed prototype is " + fmt(r) + " mm from the part (tolerance " +
-                            fmt(tol) + " mm)");
+        add(c.id, p.id,
+            where + "the placed prototype is " + fmt(r) + " mm from the part (tolerance " +
+                fmt(tol) + " mm)");
       else if (r > m.residualMm + 1e-6 + slackFor(size))
-        add(c.id, p.id, where + "the recorded residual " + fmt(m.residualMm) +
-                            " mm understates the actual " + fmt(r) + " mm");
+        add(c.id, p.id,
+            where + "the recorded residual " + fmt(m.residualMm) + " mm understates the actual " +
+                fmt(r) + " mm");
     }
   }
   for (size_t i = 0; i < model.parts.size(); ++i)
@@ -126,7 +131,7 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
     const Part& p0 = model.parts[row.parts.front()];
     ShapeInput s0;
     s0.points = p0.points;
-    s0.ordering = p0.kind == PartKind::kPanel   ? OrderingKind::kCycle
+    s0.ordering = p0.kind == PartKind::kPanel  ? OrderingKind::kCycle
                   : p0.kind == PartKind::kNode ? OrderingKind::kStar
                                                : OrderingKind::kEnds;
     s0.cycleLength = p0.points.size() == 13 ? 4 : static_cast<int>(p0.points.size());
@@ -146,9 +151,10 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
         best = std::min(best, r);
       }
       if (!(best <= model.toleranceMm))
-        add("", pk.id, name + ": the rotation by " + std::to_string(k) +
-                           " steps about the patch axis misses element " + std::to_string(k) +
-                           " by " + fmt(best) + " mm");
+        add("", pk.id,
+            name + ": the rotation by " + std::to_string(k) +
+                " steps about the patch axis misses element " + std::to_string(k) + " by " +
+                fmt(best) + " mm");
     }
   }
   return rep;
@@ -172,11 +178,13 @@ Result<VerificationReport> verifyFabrication(const std::string& dir) {
   std::map<std::string, int> classSum, partCount;
   for (const auto& jc : j["classes"]) {
     const std::string id = jc.value("id", std::string());
-    const int count = jc.contains("count") && jc["count"].is_number_integer() ? jc["count"].get<int>() : -1;
+    const int count =
+        jc.contains("count") && jc["count"].is_number_integer() ? jc["count"].get<int>() : -1;
     const int members = jc.contains("members") ? static_cast<int>(jc["members"].size()) : 0;
     if (count != members)
-      rep.violations.push_back({id, "", "class " + id + ": count " + std::to_string(count) +
-                                            " but " + std::to_string(members) + " members"});
+      rep.violations.push_back({id, "",
+                                "class " + id + ": count " + std::to_string(count) + " but " +
+                                    std::to_string(members) + " members"});
     classSum[jc.value("kind", std::string())] += std::max(count, 0);
   }
   for (const auto& jp : j["parts"]) partCount[jp.value("kind", std::string())]++;
@@ -184,13 +192,15 @@ Result<VerificationReport> verifyFabrication(const std::string& dir) {
     for (const char* kind : {"panel", "node", "beam", "web"}) {
       const int total = j["totals"].value(kind, -1);
       if (total != partCount[kind])
-        rep.violations.push_back({"", "", std::string("totals: ") + std::to_string(total) + " " +
-                                              kind + "s recorded but " +
-                                              std::to_string(partCount[kind]) + " listed"});
+        rep.violations.push_back({"", "",
+                                  std::string("totals: ") + std::to_string(total) + " " + kind +
+                                      "s recorded but " + std::to_string(partCount[kind]) +
+                                      " listed"});
       if (total != classSum[kind])
-        rep.violations.push_back({"", "", std::string("totals: ") + std::to_string(total) + " " +
-                                              kind + "s but the class counts add up to " +
-                                              std::to_string(classSum[kind])});
+        rep.violations.push_back({"", "",
+                                  std::string("totals: ") + std::to_string(total) + " " + kind +
+                                      "s but the class counts add up to " +
+                                      std::to_string(classSum[kind])});
     }
   } else {
     rep.violations.push_back({"", "", partsPath + ": no \"totals\""});

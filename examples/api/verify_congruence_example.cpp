@@ -40,8 +40,8 @@ FabricationInput barrelVault() {
 
 TEST(VerifyCongruenceExample, EveryClassHoldsItsMembers) {
   FabricationOptions options;
-  options.units = "m";           // the mesh is in metres; everything comes out in mm
-  options.toleranceMm = 0.5;     // a member is within 0.5 mm of its placed prototype
+  options.units = "m";        // the mesh is in metres; everything comes out in mm
+  options.toleranceMm = 0.5;  // a member is within 0.5 mm of its placed prototype
   options.frame = FrameType::kSquare;
   options.depthMm = 800;
   auto model = fabricate(barrelVault(), options);
@@ -74,7 +74,8 @@ TEST(VerifyCongruenceExample, ClassifyYourOwnPointSets) {
     ShapeInput s;
     s.ordering = OrderingKind::kCycle;  // corners in order; cyclic shifts are the same part
     s.cycleLength = 3;
-    for (const Vec3& p : {Vec3(0, 0, 0), Vec3(a, 0, 0), Vec3(0, 700, 0)}) s.points.push_back(R * p + t);
+    for (const Vec3& p : {Vec3(0, 0, 0), Vec3(a, 0, 0), Vec3(0, 700, 0)})
+      s.points.push_back(R * p + t);
     return s;
   };
   const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();

@@ -30,14 +30,16 @@ void writeRun(const std::string& dir) {
   rp.patch.profile = CubicBSpline(c);
   rp.patch.angle0 = 0.2;
   rp.patch.angle1 = 1.5;
-  ASSERT_TRUE(fabrication::writeRunDirectory(dir, fabrication::tessellatePatches({rp}), {rp}).isOk());
+  ASSERT_TRUE(
+      fabrication::writeRunDirectory(dir, fabrication::tessellatePatches({rp}), {rp}).isOk());
 }
 
 TEST(CliFabricate, WritesFabdirAndVerifies) {
   TempDir tmp;
   writeRun(tmp.file("run"));
-  CommandResult r = testing::runCommand(cli() + " fabricate run --out fab --units m --frame square "
-                                                "--depth 500 --panels rotational --joint-width 10",
+  CommandResult r = testing::runCommand(cli() +
+                                            " fabricate run --out fab --units m --frame square "
+                                            "--depth 500 --panels rotational --joint-width 10",
                                         tmp.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   for (const char* f : {"parts.json", "schedule.csv", "frame.obj", "model.json"})
@@ -77,18 +79,18 @@ TEST(CliFabricate, BadInputIsExitCode2AndWritesNothing) {
   TempDir tmp;
   writeRun(tmp.file("run"));
   for (const std::string& args :
-       {std::string("run --out fab --frame square"),            // no depth
-        std::string("run --out fab --units ft"),                // unknown unit
-        std::string("run --out fab --tol 0"),                   // tolerance too small
-        std::string("missing_dir --out fab"),                   // no input
+       {std::string("run --out fab --frame square"),             // no depth
+        std::string("run --out fab --units ft"),                 // unknown unit
+        std::string("run --out fab --tol 0"),                    // tolerance too small
+        std::string("missing_dir --out fab"),                    // no input
         std::string("run --out fab --frame cube --depth 3")}) {  // unknown frame
     SCOPED_TRACE(args);
     CommandResult r = testing::runCommand(cli() + " fabricate " + args, tmp.path().string());
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp.file("fab")));
   }
-  CommandResult r = testing::runCommand(cli() + " fabricate run --out fab --scale -2",
-                                        tmp.path().string());
+  CommandResult r =
+      testing::runCommand(cli() + " fabricate run --out fab --scale -2", tmp.path().string());
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("quadmesh.obj"), std::string::npos) << r.err;
@@ -101,8 +103,8 @@ TEST(CliFabricate, SharedQuadMeshWithMirrors) {
   if (shared.empty()) GTEST_SKIP() << "../shared is absent";
   TempDir tmp;
   const std::string mesh = shared + "/data/meshes/dos__quad_dome.obj";
-  CommandResult plain = testing::runCommand(cli() + " -q fabricate '" + mesh + "' --out a --units m",
-                                            tmp.path().string());
+  CommandResult plain = testing::runCommand(
+      cli() + " -q fabricate '" + mesh + "' --out a --units m", tmp.path().string());
   ASSERT_EQ(plain.exitCode, 0) << plain.err;
   CommandResult mirror = testing::runCommand(
       cli() + " -q fabricate '" + mesh + "' --out b --units m --allow-mirror", tmp.path().string());

@@ -33,9 +33,7 @@ ShapeInput quad(std::vector<Vec3> pts) {
 }
 
 /// A non-planar quad (a hypar) of about 1000 mm.
-std::vector<Vec3> hypar() {
-  return {{0, 0, 0}, {1200, 50, 30}, {1150, 900, -40}, {-80, 1000, 60}};
-}
+std::vector<Vec3> hypar() { return {{0, 0, 0}, {1200, 50, 30}, {1150, 900, -40}, {-80, 1000, 60}}; }
 
 TEST(Congruence, KabschRecoversRigidMotions) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
@@ -145,7 +143,8 @@ TEST(Congruence, ClassesAreConsistentNotChained) {
     ASSERT_TRUE(a.valid);
     double r = 0;
     for (size_t k = 0; k < 4; ++k)
-      r = std::max(r, (a.placement.apply(shapes[p].points[k]) - shapes[i].points[a.perm[k]]).norm());
+      r = std::max(r,
+                   (a.placement.apply(shapes[p].points[k]) - shapes[i].points[a.perm[k]]).norm());
     EXPECT_LE(r, tol);
     EXPECT_NEAR(r, a.residual, 1e-9);
   }

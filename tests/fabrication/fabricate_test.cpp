@@ -7,8 +7,8 @@
 #include <map>
 #include <set>
 
-#include "fabrication/verify.h"
 #include "examples/generators/surfaces.h"
+#include "fabrication/verify.h"
 #include "tests/fabrication/fabrication_test_util.h"
 #include "tests/support/test_support.h"
 
@@ -56,14 +56,18 @@ TEST(Fabricate, ClosedBandOneClassPerRow) {
       checkRowsAndCounts(m);
       Expect e{};
       switch (frame) {
-        case FrameType::kNone: e = {nV, nV + 1, 2 * nV + 1, 0}; break;
+        case FrameType::kNone:
+          e = {nV, nV + 1, 2 * nV + 1, 0};
+          break;
         // Square webs: every vertical is one straight strut of length D (one class); the two
         // diagonals of an arc edge are planar mirror images, so one class per vertex row; the
         // two diagonals of a profile edge differ.
         case FrameType::kSquare:
           e = {nV, 2 * (nV + 1), 2 * (2 * nV + 1), 1 + (nV + 1) + 2 * nV};
           break;
-        case FrameType::kDiagonal: e = {nV, (nV + 1) + nV, (2 * nV + 1) + (2 * nV - 1), 4 * nV}; break;
+        case FrameType::kDiagonal:
+          e = {nV, (nV + 1) + nV, (2 * nV + 1) + (2 * nV - 1), 4 * nV};
+          break;
       }
       EXPECT_EQ(m.classCount(PartKind::kPanel), e.panels);
       EXPECT_EQ(m.classCount(PartKind::kNode), e.nodes);
@@ -327,7 +331,8 @@ TEST(Fabricate, UnitsAndScaleGiveMillimetres) {
   for (size_t i = 0; i < mm->parts.size(); i += 7)
     for (size_t k = 0; k < mm->parts[i].points.size(); ++k)
       EXPECT_NEAR((mm->parts[i].points[k] - cm->parts[i].points[k]).norm(), 0.0, 1e-6);
-  EXPECT_NEAR((mm->parts[0].points[0] - in.mesh.points[in.mesh.faces[0][0]] * 1000).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((mm->parts[0].points[0] - in.mesh.points[in.mesh.faces[0][0]] * 1000).norm(), 0.0,
+              1e-6);
 }
 
 }  // namespace

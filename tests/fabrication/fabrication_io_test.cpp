@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "fabrication/verify.h"
 #include "tests/fabrication/fabrication_test_util.h"
@@ -57,8 +57,9 @@ TEST(FabricationIo, WrittenModelReadsBack) {
     }
     for (size_t f = 0; f < m.panels.size(); ++f) {
       EXPECT_EQ(back->panels[f].surface.type, m.panels[f].surface.type);
-      EXPECT_LT((back->panels[f].surface.point(0.3, 0.6) - m.panels[f].surface.point(0.3, 0.6)).norm(),
-                1e-9);
+      EXPECT_LT(
+          (back->panels[f].surface.point(0.3, 0.6) - m.panels[f].surface.point(0.3, 0.6)).norm(),
+          1e-9);
       EXPECT_EQ(back->panels[f].jointOutline, m.panels[f].jointOutline);
     }
     EXPECT_EQ(back->members[3].endCuts[1].normal, m.members[3].endCuts[1].normal);
@@ -85,14 +86,17 @@ TEST(FabricationIo, PartsJsonHasTheDocumentedFields) {
   EXPECT_EQ(j["allow_mirror"], false);
   ASSERT_FALSE(j["classes"].empty());
   const auto& c = j["classes"][0];
-  for (const char* key : {"id", "kind", "count", "prototype", "members"}) EXPECT_TRUE(c.contains(key)) << key;
+  for (const char* key : {"id", "kind", "count", "prototype", "members"})
+    EXPECT_TRUE(c.contains(key)) << key;
   EXPECT_TRUE(c["prototype"].contains("points"));
   const auto& mem = c["members"][0];
-  for (const char* key : {"part", "rotation", "translation", "residual_mm"}) EXPECT_TRUE(mem.contains(key)) << key;
+  for (const char* key : {"part", "rotation", "translation", "residual_mm"})
+    EXPECT_TRUE(mem.contains(key)) << key;
   EXPECT_EQ(mem["rotation"].size(), 3u);
   EXPECT_EQ(mem["rotation"][0].size(), 3u);
   const auto& p = j["parts"][0];
-  for (const char* key : {"id", "kind", "class", "points", "patch", "row"}) EXPECT_TRUE(p.contains(key)) << key;
+  for (const char* key : {"id", "kind", "class", "points", "patch", "row"})
+    EXPECT_TRUE(p.contains(key)) << key;
   EXPECT_EQ(p["id"].get<std::string>().rfind("P-", 0), 0u);
   EXPECT_EQ(p["points"].size(), 4u);  // bilinear: the corners
   // A node: its position then a point 100 mm along each member.
@@ -125,7 +129,8 @@ TEST(Verify, CatchesForgedPlacementsAndCounts) {
     f.classes[1].members[0].placement.R = f.classes[1].members[0].placement.R * flip;
     const auto rep = verifyCongruence(f);
     ASSERT_FALSE(rep.ok());
-    EXPECT_NE(rep.violations[0].message.find("mirror"), std::string::npos) << rep.violations[0].message;
+    EXPECT_NE(rep.violations[0].message.find("mirror"), std::string::npos)
+        << rep.violations[0].message;
   }
   {
     FabricationModel f = m;

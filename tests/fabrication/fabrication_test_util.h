@@ -35,7 +35,8 @@ inline fabrication::RunPatch revolutionPatch(int id, int nU, int nV, double angl
   rp.nU = nU;
   rp.nV = nV;
   MatX3 ctrl = genericProfile(scale);
-  for (int i = 0; i < ctrl.rows(); ++i) ctrl.row(i) = motion.apply(ctrl.row(i).transpose()).transpose();
+  for (int i = 0; i < ctrl.rows(); ++i)
+    ctrl.row(i) = motion.apply(ctrl.row(i).transpose()).transpose();
   rp.patch.profile = CubicBSpline(ctrl);
   rp.patch.axisPoint = motion.apply(Vec3::Zero());
   rp.patch.axisDir = motion.R * Vec3::UnitZ();
@@ -84,8 +85,8 @@ inline fabrication::FabricationInput plainGrid(const examples::SurfaceFn& f, int
 }
 
 /// Fabrication options in metres with a frame.
-inline fabrication::FabricationOptions metres(fabrication::FrameType frame = fabrication::FrameType::kNone,
-                                              double depthMm = 600) {
+inline fabrication::FabricationOptions metres(
+    fabrication::FrameType frame = fabrication::FrameType::kNone, double depthMm = 600) {
   fabrication::FabricationOptions o;
   o.units = "m";
   o.frame = frame;

@@ -118,9 +118,7 @@ TEST(PanelSurface, TransitionFacesAreSmoothAndCloserThanBilinear) {
 
 TEST(PanelSurface, PlanarityAndJointOutline) {
   // A cylinder band: its quads are planar rectangles; a hypar is not planar.
-  auto cylinder = [](double u, double v) {
-    return Vec3(5 * std::cos(u), 5 * std::sin(u), 3 * v);
-  };
+  auto cylinder = [](double u, double v) { return Vec3(5 * std::cos(u), 5 * std::sin(u), 3 * v); };
   auto in = testing::plainGrid(cylinder, 6, 3, "cyl.obj");
   auto o = testing::metres();
   o.jointWidthMm = 20;
@@ -139,8 +137,8 @@ TEST(PanelSurface, PlanarityAndJointOutline) {
       }
     }
   }
-  auto hy = testing::plainGrid([](double u, double v) { return Vec3(4 * u, 4 * v, 2 * u * v); },
-                               2, 2, "hypar.obj");
+  auto hy = testing::plainGrid([](double u, double v) { return Vec3(4 * u, 4 * v, 2 * u * v); }, 2,
+                               2, "hypar.obj");
   auto h = fabricate(hy, testing::metres());
   ASSERT_TRUE(h.isOk());
   // A bilinear 2 m x 2 m quad with a twist: planarity deviation about a quarter of the corner

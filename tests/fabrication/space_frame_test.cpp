@@ -88,7 +88,8 @@ TEST(SpaceFrame, MembersAreCounterClockwiseAboutTheNormal) {
       }
       double turn = 0;
       for (size_t k = 0; k + 1 < dirs.size(); ++k) {
-        const double a = std::atan2(node.normal.dot(dirs[k].cross(dirs[k + 1])), dirs[k].dot(dirs[k + 1]));
+        const double a =
+            std::atan2(node.normal.dot(dirs[k].cross(dirs[k + 1])), dirs[k].dot(dirs[k + 1]));
         // The chord and the diagonal towards one neighbour project almost onto one direction
         // (listed chord first): a small negative turn between them is allowed.
         EXPECT_GE(a, frame == FrameType::kNone ? -1e-9 : -0.05) << "node " << n;
