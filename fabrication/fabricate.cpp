@@ -85,6 +85,7 @@ double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const
     if (r < best) {
       best = r;
       if (bestPerm) *bestPerm = o.perm;
+      if (best <= 1e-6) break;  // exact to rounding: no ordering does better in fact
     }
   }
   return best;

@@ -122,3 +122,25 @@ TEST(CliFabricate, SharedQuadMeshWithMirrors) {
 
 }  // namespace
 }  // namespace rotpatch
+
+namespace rotpatch {
+namespace {
+
+TEST(CliFabricate, SameInputSameFiles) {
+  TempDir tmp;
+  writeRun(tmp.file("run"));
+  for (const char* out : {"a", "b"}) {
+    CommandResult r = testing::runCommand(
+        cli() + " -q fabricate run --out " + out + " --units m --frame diagonal --depth 400",
+        tmp.path().string());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  for (const char* f : {"parts.json", "model.json", "schedule.csv", "frame.obj"}) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(testing::readText(tmp.file(std::string("a/") + f)),
+              testing::readText(tmp.file(std::string("b/") + f)));
+  }
+}
+
+}  // namespace
+}  // namespace rotpatch
