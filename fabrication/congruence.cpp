@@ -55,7 +55,17 @@ struct Prepared {
   int cycle = 0;
   int fixed = 0, group = 0;
   double sigMax = 0.0, sigMean = 0.0;
+  /// All pairwise distances, sorted: within 2 tol of each other's entry by entry for shapes
+  /// within tol (sorting is 1-Lipschitz in the largest entry), whatever the correspondence.
+  std::vector<double> sorted;
 };
+
+bool sortedAgree(const Prepared& a, const Prepared& b, double slack) {
+  if (a.sorted.size() != b.sorted.size()) return false;
+  for (size_t k = 0; k < a.sorted.size(); ++k)
+    if (std::abs(a.sorted[k] - b.sorted[k]) > slack) return false;
+  return true;
+}
 
 Prepared prepare(const ShapeInput& s) {
   Prepared p;
@@ -72,8 +82,10 @@ Prepared prepare(const ShapeInput& s) {
       p.sigMax = std::max(p.sigMax, d);
       sum += d;
       ++pairs;
+      p.sorted.push_back(d);
     }
   p.sigMean = pairs ? sum / pairs : 0.0;
+  std::sort(p.sorted.begin(), p.sorted.end());
   return p;
 }
 
@@ -394,7 +406,8 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
         const int hr = groupRep(h);
         if (!sameShapeType(shapes[r], shapes[hr])) return;
         if (std::abs(sig(r).sigMax - sig(hr).sigMax) > 2 * tolA ||
-            std::abs(sig(r).sigMean - sig(hr).sigMean) > 2 * tolA)
+            std::abs(sig(r).sigMean - sig(hr).sigMean) > 2 * tolA ||
+            !sortedAgree(sig(r), sig(hr), 2 * tolA + 1e-9))
           return;
         Alignment a = bestPrepared(shapes[r], shapes[hr], orderings.get(shapes[r], mirror), tolA);
         if (a.valid && a.residual <= tolA) {
@@ -409,8 +422,11 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     auto it = nbr[a].find(b);
     return it == nbr[a].end() ? kInf : it->second;
   };
+  // A cluster keeps its valid centres: the members within tol' of every member, with that
+  // largest distance. Only they can be the prototype of a union within tol'.
   struct Cluster {
     std::vector<int> groups;  // sorted
+    std::vector<std::pair<int, double>> centres;
     bool alive = true;
     int version = 0;
   };
@@ -418,27 +434,33 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   std::vector<int> clusterOf(G);
   for (int g = 0; g < G; ++g) {
     clusters[g].groups = {g};
+    clusters[g].centres = {{g, 0.0}};
     clusterOf[g] = g;
   }
-  // Linkage and prototype of the union of two clusters.
-  auto linkage = [&](const Cluster& a, const Cluster& b, int& proto) {
+  // Linkage and prototype of the union of two clusters (infinite or above tol' when they cannot
+  // merge); with `merged`, also the valid centres of the union.
+  auto linkage = [&](const Cluster& a, const Cluster& b, int& proto,
+                     std::vector<std::pair<int, double>>* merged = nullptr) {
     double best = kInf;
     proto = -1;
-    for (const auto* side : {&a, &b})
-      for (int x : side->groups) {
-        double r = 0.0;
-        for (const auto* other : {&a, &b}) {
-          for (int y : other->groups) {
-            r = std::max(r, dist(x, y));
-            if (r > best) break;
-          }
-          if (r > best) break;
+    auto scan = [&](const Cluster& self, const Cluster& other) {
+      for (const auto& [x, rx] : self.centres) {
+        if (!merged && rx > best) continue;
+        double r = rx;
+        const double stop = merged ? tolA : best;
+        for (int y : other.groups) {
+          r = std::max(r, dist(x, y));
+          if (r > stop) break;
         }
+        if (merged && r <= tolA) merged->emplace_back(x, r);
         if (r < best || (r == best && x < proto)) {
           best = r;
           proto = x;
         }
       }
+    };
+    scan(a, b);
+    scan(b, a);
     return best;
   };
   struct Candidate {
@@ -450,13 +472,13 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     }
   };
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
-  auto pushPairs = [&](int c) {
+  auto pushPairs = [&](int c, bool onlyGreater) {
     std::vector<int> adj;
     for (int g : clusters[c].groups)
       for (const auto& [h, d] : nbr[g]) {
         (void)d;
         const int o = clusterOf[h];
-        if (o != c) adj.push_back(o);
+        if (o != c && (!onlyGreater || o > c)) adj.push_back(o);
       }
     std::sort(adj.begin(), adj.end());
     adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
@@ -470,7 +492,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     }
   };
   for (int c = 0; c < G; ++c)
-    if (!nbr[c].empty()) pushPairs(c);
+    if (!nbr[c].empty()) pushPairs(c, true);
   while (!queue.empty()) {
     Candidate top = queue.top();
     queue.pop();
@@ -478,15 +500,21 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     Cluster& B = clusters[top.b];
     if (!A.alive || !B.alive || A.version != top.va || B.version != top.vb) continue;
     const int keep = top.a, gone = top.b;
+    std::vector<std::pair<int, double>> centres;
+    int proto;
+    linkage(A, B, proto, &centres);
+    std::sort(centres.begin(), centres.end());
     std::vector<int> merged;
     std::merge(A.groups.begin(), A.groups.end(), B.groups.begin(), B.groups.end(),
                std::back_inserter(merged));
     clusters[keep].groups = std::move(merged);
+    clusters[keep].centres = std::move(centres);
     clusters[keep].version++;
     clusters[gone].alive = false;
     clusters[gone].groups.clear();
+    clusters[gone].centres.clear();
     for (int g : clusters[keep].groups) clusterOf[g] = keep;
-    pushPairs(keep);
+    pushPairs(keep, false);
   }
 
   // Stage 3: classes in order of their first shape; prototypes; alignments of every shape.
