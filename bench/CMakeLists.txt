@@ -1,4 +1,7 @@
 # Benchmarks (make bench); never part of the tests.
+add_executable(bench_fabrication bench_fabrication.cpp)
+target_link_libraries(bench_fabrication PRIVATE rotpatch::fabrication rotpatch::examples)
+rotpatch_warnings(bench_fabrication)
 add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE rotpatch::exporters rotpatch::fabrication rotpatch::examples)
 rotpatch_warnings(bench_export)

@@ -4,10 +4,13 @@ add_executable(rotpatch
   cli_common.cpp
   cmd_example.cpp
   cmd_export.cpp
+  cmd_fabricate.cpp
   cmd_info.cpp
+  cmd_verify.cpp
   export_options.cpp
   fabricate_export.cpp
 )
-target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::exporters rotpatch::examples CLI11::CLI11
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::exporters
+  rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch)

@@ -10,6 +10,8 @@ int& exitCode();
 
 void registerExample(CLI::App& app);
 void registerInfo(CLI::App& app);
+void registerFabricate(CLI::App& app);
+void registerVerify(CLI::App& app);
 void registerExport(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -53,9 +54,18 @@ struct Prepared {
   OrderingKind kind = OrderingKind::kCycle;
   int cycle = 0;
   int fixed = 0, group = 0;
-  std::vector<double> dist;  // n x n
   double sigMax = 0.0, sigMean = 0.0;
+  /// All pairwise distances, sorted: within 2 tol of each other's entry by entry for shapes
+  /// within tol (sorting is 1-Lipschitz in the largest entry), whatever the correspondence.
+  std::vector<double> sorted;
 };
+
+bool sortedAgree(const Prepared& a, const Prepared& b, double slack) {
+  if (a.sorted.size() != b.sorted.size()) return false;
+  for (size_t k = 0; k < a.sorted.size(); ++k)
+    if (std::abs(a.sorted[k] - b.sorted[k]) > slack) return false;
+  return true;
+}
 
 Prepared prepare(const ShapeInput& s) {
   Prepared p;
@@ -64,32 +74,32 @@ Prepared prepare(const ShapeInput& s) {
   p.cycle = s.ordering == OrderingKind::kCycle ? s.cycleLength : 0;
   p.fixed = s.ordering == OrderingKind::kStar ? s.fixedCount : 0;
   p.group = s.ordering == OrderingKind::kStar ? s.groupSize : 0;
-  p.dist.assign(static_cast<size_t>(p.n) * p.n, 0.0);
   double sum = 0.0;
   int pairs = 0;
   for (int i = 0; i < p.n; ++i)
     for (int j = i + 1; j < p.n; ++j) {
       const double d = (s.points[i] - s.points[j]).norm();
-      p.dist[i * p.n + j] = p.dist[j * p.n + i] = d;
       p.sigMax = std::max(p.sigMax, d);
       sum += d;
       ++pairs;
+      p.sorted.push_back(d);
     }
   p.sigMean = pairs ? sum / pairs : 0.0;
+  std::sort(p.sorted.begin(), p.sorted.end());
   return p;
 }
 
-bool sameType(const Prepared& a, const Prepared& b) {
-  return a.n == b.n && a.kind == b.kind && a.cycle == b.cycle && a.fixed == b.fixed &&
-         a.group == b.group;
-}
-
-bool distancesAgree(const Prepared& a, const Prepared& b, const std::vector<int>& perm,
-                    double slack) {
-  const int n = a.n;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (std::abs(a.dist[i * n + j] - b.dist[perm[i] * n + perm[j]]) > slack) return false;
+/// Pairwise distances of a and of b under perm agree within slack (necessary for a rigid motion
+/// within slack / 2). Neighbouring points first: they reject most wrong orderings.
+bool distancesAgree(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                    const std::vector<int>& perm, double slack) {
+  const int n = static_cast<int>(a.size());
+  for (int step = 1; step < n; ++step)
+    for (int i = 0; i + step < n; ++i) {
+      const int j = i + step;
+      const double da = (a[i] - a[j]).norm(), db = (b[perm[i]] - b[perm[j]]).norm();
+      if (std::abs(da - db) > slack) return false;
+    }
   return true;
 }
 
@@ -106,14 +116,23 @@ struct OrderingCache {
   }
 };
 
-Alignment bestPrepared(const ShapeInput& from, const Prepared& pf, const ShapeInput& to,
-                       const Prepared& pt, const std::vector<Ordering>& orderings, double bound) {
+/// Shapes that may be congruent at all: the same number of points and ordering rules.
+bool sameShapeType(const ShapeInput& a, const ShapeInput& b) {
+  if (a.points.size() != b.points.size() || a.ordering != b.ordering) return false;
+  if (a.ordering == OrderingKind::kCycle) return a.cycleLength == b.cycleLength;
+  if (a.ordering == OrderingKind::kStar)
+    return a.fixedCount == b.fixedCount && a.groupSize == b.groupSize;
+  return true;
+}
+
+Alignment bestPrepared(const ShapeInput& from, const ShapeInput& to,
+                       const std::vector<Ordering>& orderings, double bound) {
   Alignment best;
   best.residual = kInf;
-  if (!sameType(pf, pt)) return best;
+  if (!sameShapeType(from, to)) return best;
   const double slack = std::isfinite(bound) ? 2.0 * bound + 1e-9 : kInf;
   for (const auto& o : orderings) {
-    if (std::isfinite(slack) && !distancesAgree(pf, pt, o.perm, slack)) continue;
+    if (std::isfinite(slack) && !distancesAgree(from.points, to.points, o.perm, slack)) continue;
     Alignment a = kabsch(from.points, to.points, o.perm, o.mirror);
     if (a.valid && a.residual < best.residual) best = std::move(a);
   }
@@ -127,10 +146,11 @@ Placement compose(const Placement& second, const Placement& first) {
   return p;
 }
 
-double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                  const Placement& pl, const std::vector<int>& perm) {
+double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Placement& pl,
+                  const std::vector<int>& perm) {
   double r = 0.0;
-  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (pl.apply(from[k]) - to[perm[k]]).norm());
+  for (size_t k = 0; k < from.size(); ++k)
+    r = std::max(r, (pl.apply(from[k]) - to[perm[k]]).norm());
   return r;
 }
 
@@ -138,9 +158,7 @@ double residualOf(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
 struct SignatureGrid {
   double h = 1.0;
   std::unordered_map<long long, std::vector<int>> cells;
-  static long long key(long long a, long long b, int n) {
-    return (a * 1000003LL + b) * 64 + n;
-  }
+  static long long key(long long a, long long b, int n) { return (a * 1000003LL + b) * 64 + n; }
   long long cellOf(double v) const { return static_cast<long long>(std::floor(v / h)); }
   void insert(const Prepared& p, int id) {
     cells[key(cellOf(p.sigMax), cellOf(p.sigMean), p.n)].push_back(id);
@@ -247,9 +265,7 @@ Alignment kabsch(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
 
 Alignment bestAlignment(const ShapeInput& from, const ShapeInput& to, bool allowMirror,
                         double bound) {
-  const Prepared pf = prepare(from), pt = prepare(to);
-  Alignment best =
-      bestPrepared(from, pf, to, pt, admissibleOrderings(from, allowMirror), bound);
+  Alignment best = bestPrepared(from, to, admissibleOrderings(from, allowMirror), bound);
   if (!(best.residual <= bound)) best.valid = best.valid && !std::isfinite(bound);
   return best;
 }
@@ -260,17 +276,27 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   const bool mirror = options.allowMirror;
   OrderingCache orderings;
   std::vector<Prepared> prep(n);
-  for (int i = 0; i < n; ++i) prep[i] = prepare(shapes[i]);
+  // Signatures only for the shapes that are bucketed (item representatives), when needed.
+  std::vector<char> prepared(n, 0);
+  auto sig = [&](int i) -> const Prepared& {
+    if (!prepared[i]) {
+      prep[i] = prepare(shapes[i]);
+      prepared[i] = 1;
+    }
+    return prep[i];
+  };
 
   // Stage 1: units. Shapes of one caller unit (a row) form one item with its first shape as
   // representative; the others are items of their own. Items within kDuplicateMm of an earlier
   // leader join it. The radius of the resulting groups bounds every member's distance from the
   // group's representative: the agglomeration then runs at tol - margin.
-  std::vector<int> itemRep;                 // representative shape of each item
-  std::vector<std::vector<int>> itemShapes; // shapes of each item
-  std::vector<Placement> toRep(n);          // item representative -> shape
-  std::vector<std::vector<int>> toRepPerm(n);
+  std::vector<int> itemRep;                  // representative shape of each item
+  std::vector<std::vector<int>> itemShapes;  // shapes of each item
+  // Item representative -> shape: the caller's motion where it holds, else an alignment.
+  std::vector<const Placement*> toRep(n, nullptr);
+  std::vector<const std::vector<int>*> toRepPerm(n, nullptr);
   std::vector<double> toRepResidual(n, 0.0);
+  std::deque<Alignment> computedToRep;
   {
     std::unordered_map<int, int> unitItem;
     for (int i = 0; i < n; ++i) {
@@ -298,16 +324,24 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   for (size_t it = 0; it < itemRep.size(); ++it) {
     const int r = itemRep[it];
     for (int s : itemShapes[it]) {
-      if (s == r) {
-        toRepPerm[s].resize(shapes[s].points.size());
-        std::iota(toRepPerm[s].begin(), toRepPerm[s].end(), 0);
-        continue;
+      if (s == r) continue;
+      if (shapes[s].hasUnitPlacement && shapes[s].unitPerm.size() == shapes[s].points.size()) {
+        const double res = residualOf(shapes[r].points, shapes[s].points, shapes[s].unitPlacement,
+                                      shapes[s].unitPerm);
+        if (res <= kDuplicateMm) {  // a tolerance-independent rule (monotonicity)
+          toRep[s] = &shapes[s].unitPlacement;
+          toRepPerm[s] = &shapes[s].unitPerm;
+          toRepResidual[s] = res;
+          unitRadius = std::max(unitRadius, res);
+          continue;
+        }
       }
-      Alignment a = bestPrepared(shapes[r], prep[r], shapes[s], prep[s],
-                                 orderings.get(shapes[r], mirror), options.toleranceMm);
-      toRep[s] = a.placement;
-      toRepPerm[s] = a.perm;
+      Alignment a =
+          bestPrepared(shapes[r], shapes[s], orderings.get(shapes[r], mirror), options.toleranceMm);
       toRepResidual[s] = a.valid ? a.residual : kInf;
+      computedToRep.push_back(std::move(a));
+      toRep[s] = &computedToRep.back().placement;
+      toRepPerm[s] = &computedToRep.back().perm;
       unitRadius = std::max(unitRadius, toRepResidual[s]);
     }
   }
@@ -323,12 +357,12 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       const int r = itemRep[it];
       int found = -1;
       Alignment foundA;
-      grid.forNeighbours(prep[r], [&](int g) {
+      grid.forNeighbours(sig(r), [&](int g) {
         if (found >= 0 && g > found) return;
         const int lr = itemRep[groupLeader[g]];
-        if (!sameType(prep[lr], prep[r])) return;
-        Alignment a = bestPrepared(shapes[lr], prep[lr], shapes[r], prep[r],
-                                   orderings.get(shapes[lr], mirror), kDuplicateMm);
+        if (!sameShapeType(shapes[lr], shapes[r])) return;
+        Alignment a =
+            bestPrepared(shapes[lr], shapes[r], orderings.get(shapes[lr], mirror), kDuplicateMm);
         if (a.valid && a.residual <= kDuplicateMm && (found < 0 || g < found)) {
           found = g;
           foundA = std::move(a);
@@ -337,7 +371,7 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       if (found < 0) {
         found = static_cast<int>(groupLeader.size());
         groupLeader.push_back(static_cast<int>(it));
-        grid.insert(prep[r], found);
+        grid.insert(sig(r), found);
         itemToLeaderPerm[it].resize(shapes[r].points.size());
         std::iota(itemToLeaderPerm[it].begin(), itemToLeaderPerm[it].end(), 0);
       } else {
@@ -364,18 +398,18 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   if (tolA > 0) {
     SignatureGrid grid;
     grid.h = 2.0 * tolA;
-    for (int g = 0; g < G; ++g) grid.insert(prep[groupRep(g)], g);
+    for (int g = 0; g < G; ++g) grid.insert(sig(groupRep(g)), g);
     for (int g = 0; g < G; ++g) {
       const int r = groupRep(g);
-      grid.forNeighbours(prep[r], [&](int h) {
+      grid.forNeighbours(sig(r), [&](int h) {
         if (h <= g) return;
         const int hr = groupRep(h);
-        if (!sameType(prep[r], prep[hr])) return;
-        if (std::abs(prep[r].sigMax - prep[hr].sigMax) > 2 * tolA ||
-            std::abs(prep[r].sigMean - prep[hr].sigMean) > 2 * tolA)
+        if (!sameShapeType(shapes[r], shapes[hr])) return;
+        if (std::abs(sig(r).sigMax - sig(hr).sigMax) > 2 * tolA ||
+            std::abs(sig(r).sigMean - sig(hr).sigMean) > 2 * tolA ||
+            !sortedAgree(sig(r), sig(hr), 2 * tolA + 1e-9))
           return;
-        Alignment a = bestPrepared(shapes[r], prep[r], shapes[hr], prep[hr],
-                                   orderings.get(shapes[r], mirror), tolA);
+        Alignment a = bestPrepared(shapes[r], shapes[hr], orderings.get(shapes[r], mirror), tolA);
         if (a.valid && a.residual <= tolA) {
           nbr[g][h] = a.residual;
           nbr[h][g] = a.residual;
@@ -388,8 +422,11 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     auto it = nbr[a].find(b);
     return it == nbr[a].end() ? kInf : it->second;
   };
+  // A cluster keeps its valid centres: the members within tol' of every member, with that
+  // largest distance. Only they can be the prototype of a union within tol'.
   struct Cluster {
     std::vector<int> groups;  // sorted
+    std::vector<std::pair<int, double>> centres;
     bool alive = true;
     int version = 0;
   };
@@ -397,27 +434,33 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
   std::vector<int> clusterOf(G);
   for (int g = 0; g < G; ++g) {
     clusters[g].groups = {g};
+    clusters[g].centres = {{g, 0.0}};
     clusterOf[g] = g;
   }
-  // Linkage and prototype of the union of two clusters.
-  auto linkage = [&](const Cluster& a, const Cluster& b, int& proto) {
+  // Linkage and prototype of the union of two clusters (infinite or above tol' when they cannot
+  // merge); with `merged`, also the valid centres of the union.
+  auto linkage = [&](const Cluster& a, const Cluster& b, int& proto,
+                     std::vector<std::pair<int, double>>* merged = nullptr) {
     double best = kInf;
     proto = -1;
-    for (const auto* side : {&a, &b})
-      for (int x : side->groups) {
-        double r = 0.0;
-        for (const auto* other : {&a, &b}) {
-          for (int y : other->groups) {
-            r = std::max(r, dist(x, y));
-            if (r > best) break;
-          }
-          if (r > best) break;
+    auto scan = [&](const Cluster& self, const Cluster& other) {
+      for (const auto& [x, rx] : self.centres) {
+        if (!merged && rx > best) continue;
+        double r = rx;
+        const double stop = merged ? tolA : best;
+        for (int y : other.groups) {
+          r = std::max(r, dist(x, y));
+          if (r > stop) break;
         }
+        if (merged && r <= tolA) merged->emplace_back(x, r);
         if (r < best || (r == best && x < proto)) {
           best = r;
           proto = x;
         }
       }
+    };
+    scan(a, b);
+    scan(b, a);
     return best;
   };
   struct Candidate {
@@ -429,13 +472,13 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     }
   };
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
-  auto pushPairs = [&](int c) {
+  auto pushPairs = [&](int c, bool onlyGreater) {
     std::vector<int> adj;
     for (int g : clusters[c].groups)
       for (const auto& [h, d] : nbr[g]) {
         (void)d;
         const int o = clusterOf[h];
-        if (o != c) adj.push_back(o);
+        if (o != c && (!onlyGreater || o > c)) adj.push_back(o);
       }
     std::sort(adj.begin(), adj.end());
     adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
@@ -444,12 +487,12 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       const double l = linkage(clusters[c], clusters[o], proto);
       if (!(l <= tolA)) continue;
       const int lc = clusters[c].groups.front(), lo = clusters[o].groups.front();
-      queue.push({l, std::min(lc, lo), std::max(lc, lo), c, o, clusters[c].version,
-                  clusters[o].version});
+      queue.push(
+          {l, std::min(lc, lo), std::max(lc, lo), c, o, clusters[c].version, clusters[o].version});
     }
   };
   for (int c = 0; c < G; ++c)
-    if (!nbr[c].empty()) pushPairs(c);
+    if (!nbr[c].empty()) pushPairs(c, true);
   while (!queue.empty()) {
     Candidate top = queue.top();
     queue.pop();
@@ -457,15 +500,21 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     Cluster& B = clusters[top.b];
     if (!A.alive || !B.alive || A.version != top.va || B.version != top.vb) continue;
     const int keep = top.a, gone = top.b;
+    std::vector<std::pair<int, double>> centres;
+    int proto;
+    linkage(A, B, proto, &centres);
+    std::sort(centres.begin(), centres.end());
     std::vector<int> merged;
     std::merge(A.groups.begin(), A.groups.end(), B.groups.begin(), B.groups.end(),
                std::back_inserter(merged));
     clusters[keep].groups = std::move(merged);
+    clusters[keep].centres = std::move(centres);
     clusters[keep].version++;
     clusters[gone].alive = false;
     clusters[gone].groups.clear();
+    clusters[gone].centres.clear();
     for (int g : clusters[keep].groups) clusterOf[g] = keep;
-    pushPairs(keep);
+    pushPairs(keep, false);
   }
 
   // Stage 3: classes in order of their first shape; prototypes; alignments of every shape.
@@ -493,6 +542,14 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
     }
     out.classOf[i] = clusterClass[c];
   }
+  std::unordered_map<int, Alignment> protoToLeader;
+  auto identity = [](size_t k) {
+    Alignment a;
+    a.perm.resize(k);
+    std::iota(a.perm.begin(), a.perm.end(), 0);
+    a.valid = true;
+    return a;
+  };
   for (int i = 0; i < n; ++i) {
     const int p = out.prototypes[out.classOf[i]];
     if (p == i) {
@@ -503,33 +560,48 @@ Classification classifyShapes(const std::vector<ShapeInput>& shapes,
       out.alignments[i] = std::move(a);
       continue;
     }
-    Alignment direct = bestPrepared(shapes[p], prep[p], shapes[i], prep[i],
-                                    orderings.get(shapes[p], mirror), options.toleranceMm);
-    if (!(direct.valid && direct.residual <= options.toleranceMm)) {
-      // The chain prototype -> group leader -> item representative -> shape (each within its
-      // bound; the least-squares alignment of the ends need not be the best in the largest
-      // distance).
-      const int it = itemOfShape[i];
-      const int leaderItem = groupLeader[groupOfItem[it]];
-      const int lr = itemRep[leaderItem];
-      Alignment first = bestPrepared(shapes[p], prep[p], shapes[lr], prep[lr],
-                                     orderings.get(shapes[p], mirror), kInf);
-      Placement pl = first.placement;
-      std::vector<int> perm = first.perm;
+    // The chain prototype -> group leader -> item representative -> shape first (each step
+    // known); a direct alignment where the chain misses the tolerance.
+    const int it = itemOfShape[i];
+    const int g = groupOfItem[it];
+    const int leaderItem = groupLeader[g];
+    const int lr = itemRep[leaderItem];
+    Alignment best;
+    best.residual = kInf;
+    {
+      auto cached = protoToLeader.find(g);
+      if (cached == protoToLeader.end())
+        cached = protoToLeader
+                     .emplace(g, p == lr ? identity(shapes[p].points.size())
+                                         : bestPrepared(shapes[p], shapes[lr],
+                                                        orderings.get(shapes[p], mirror), kInf))
+                     .first;
+      Placement pl = cached->second.placement;
+      std::vector<int> perm = cached->second.perm;
+      bool valid = cached->second.valid && perm.size() == shapes[i].points.size();
       auto chain = [&](const Placement& step, const std::vector<int>& stepPerm) {
+        if (!valid || stepPerm.size() != perm.size()) {
+          valid = false;
+          return;
+        }
         pl = compose(step, pl);
         for (auto& k : perm) k = stepPerm[k];
       };
       if (it != leaderItem) chain(itemToLeader[it], itemToLeaderPerm[it]);
-      if (i != itemRep[it]) chain(toRep[i], toRepPerm[i]);
-      Alignment chained;
-      chained.placement = pl;
-      chained.perm = perm;
-      chained.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
-      chained.valid = true;
-      if (!direct.valid || chained.residual < direct.residual) direct = std::move(chained);
+      if (i != itemRep[it]) chain(*toRep[i], *toRepPerm[i]);
+      if (valid) {
+        best.placement = pl;
+        best.perm = perm;
+        best.residual = residualOf(shapes[p].points, shapes[i].points, pl, perm);
+        best.valid = true;
+      }
     }
-    out.alignments[i] = std::move(direct);
+    if (!(best.valid && best.residual <= options.toleranceMm)) {
+      Alignment direct =
+          bestPrepared(shapes[p], shapes[i], orderings.get(shapes[p], mirror), options.toleranceMm);
+      if (direct.valid && direct.residual < best.residual) best = std::move(direct);
+    }
+    out.alignments[i] = std::move(best);
   }
   return out;
 }

@@ -35,6 +35,13 @@ struct ShapeInput {
   /// Parts with the same non-negative `unit` are known congruent (a row already checked) and are
   /// classified together; -1 for none.
   int unit = -1;
+  /// Optional: the rigid motion known to take the unit's first shape (lowest index) to this one,
+  /// with its correspondence (for example a row's rotation about its patch axis). It is checked
+  /// (the residual is computed) and saves an alignment; a motion that misses by more than 1 um
+  /// is ignored (an alignment is computed instead).
+  bool hasUnitPlacement = false;
+  Placement unitPlacement;
+  std::vector<int> unitPerm;
 };
 
 /// An ordering: the permutation perm[k] (prototype point k goes to part point perm[k]) and
@@ -69,9 +76,9 @@ Alignment bestAlignment(const ShapeInput& from, const ShapeInput& to, bool allow
 /// Classes of shapes: per shape its class, per class its prototype shape and, per shape, the
 /// alignment of the prototype to it.
 struct Classification {
-  std::vector<int> classOf;              ///< per shape
-  std::vector<int> prototypes;           ///< per class: the prototype shape
-  std::vector<Alignment> alignments;     ///< per shape: prototype -> shape
+  std::vector<int> classOf;           ///< per shape
+  std::vector<int> prototypes;        ///< per class: the prototype shape
+  std::vector<Alignment> alignments;  ///< per shape: prototype -> shape
   /// Largest distance of a shape of a caller unit from the unit's first shape (mm); infinite if
   /// some shape of a unit could not be aligned to it within the tolerance.
   double unitRadiusMm = 0.0;

@@ -1,10 +1,15 @@
 #include "fabrication/fabricate.h"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <future>
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <tuple>
+#include <unordered_map>
 
 #include "fabrication/congruence.h"
 #include "fabrication/panel_surface.h"
@@ -50,21 +55,48 @@ Placement frameOf(const Vec3& origin, const Vec3& z, const Vec3& xHint) {
   return f;
 }
 
-double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                     const Placement& p, const std::vector<int>& perm) {
-  double r = 0.0;
-  for (size_t k = 0; k < from.size(); ++k) r = std::max(r, (p.apply(from[k]) - to[perm[k]]).norm());
-  return r;
+double residualUnder(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Placement& p,
+                     const std::vector<int>& perm,
+                     double stopAbove = std::numeric_limits<double>::infinity()) {
+  double r2 = 0.0;
+  const double stop2 = stopAbove * stopAbove;
+  for (size_t k = 0; k < from.size() && r2 <= stop2; ++k)
+    r2 = std::max(r2, (p.apply(from[k]) - to[perm[k]]).squaredNorm());
+  return std::sqrt(r2);
 }
 
-/// Smallest residual of a fixed motion over the proper orderings of a shape.
-double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const Placement& p) {
+/// The proper orderings of a shape, cached per kind of ordering and size.
+const std::vector<Ordering>& properOrderings(const ShapeInput& s) {
+  thread_local std::map<std::tuple<int, int, int, int, int>, std::vector<Ordering>> cache;
+  const auto key = std::make_tuple(static_cast<int>(s.ordering), static_cast<int>(s.points.size()),
+                                   s.cycleLength, s.fixedCount, s.groupSize);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, admissibleOrderings(s, false)).first;
+  return it->second;
+}
+
+/// Smallest residual of a fixed motion over the proper orderings of a shape (and the ordering).
+double residualOverOrderings(const ShapeInput& from, const ShapeInput& to, const Placement& p,
+                             std::vector<int>* bestPerm = nullptr) {
   double best = std::numeric_limits<double>::infinity();
   if (from.points.size() != to.points.size()) return best;
-  for (const auto& o : admissibleOrderings(from, false))
-    best = std::min(best, residualUnder(from.points, to.points, p, o.perm));
+  for (const auto& o : properOrderings(from)) {
+    const double r = residualUnder(from.points, to.points, p, o.perm, best);
+    if (r < best) {
+      best = r;
+      if (bestPerm) *bestPerm = o.perm;
+      if (best <= 1e-6) break;  // exact to rounding: no ordering does better in fact
+    }
+  }
   return best;
 }
+
+struct PartKeyHash {
+  size_t operator()(const PartKey& k) const {
+    return (static_cast<size_t>(k.tag) * 0x9E3779B97F4A7C15ULL) ^
+           (static_cast<size_t>(k.a) * 0xC2B2AE3D27D4EB4FULL) ^ static_cast<size_t>(k.b + 1);
+  }
+};
 
 struct Labels {
   int patch = -1, row = -1;
@@ -102,6 +134,53 @@ Labels keyLabel(const PartKey& k, const RowStructure& rs, const FabricationInput
   return {};
 }
 
+/// Whether the shift maps everything that determines the part's points: the stars of the
+/// vertices (their normals, their members) and the corners of the faces it is made from.
+bool shiftDetermined(const PartKey& k, const QuadTopology& topo, const RowStructure& rs,
+                     const FabricationModel& model) {
+  auto starAndNeighbours = [&](int v) {
+    if (!rs.vertexShifts[v]) return false;
+    for (int w : topo.neighbours[v])
+      if (!rs.vertexShifts[w]) return false;
+    return true;
+  };
+  switch (k.tag) {
+    case PartKey::kPanel:
+      return rs.faceShifts[k.a];
+    case PartKey::kTopNode:
+      // With diagonal webs a top node's members reach the bottom nodes of its neighbours.
+      return model.diagonals ? starAndNeighbours(k.a) : static_cast<bool>(rs.vertexShifts[k.a]);
+    case PartKey::kBottomNode:
+      return starAndNeighbours(k.a);
+    case PartKey::kFaceNode: {
+      // The faces across its edges shift, onto the faces across the edges of the image.
+      if (!rs.faceShifts[k.a]) return false;
+      std::vector<int> image, across;
+      const int f2 = rs.nextFace[k.a];
+      for (size_t e = 0; e < topo.faces[k.a].size(); ++e) {
+        const int g = topo.faceAcross(k.a, static_cast<int>(e));
+        if (g >= 0 && !rs.faceShifts[g]) return false;
+        image.push_back(g >= 0 ? rs.nextFace[g] : -1);
+        across.push_back(topo.faceAcross(f2, static_cast<int>(e)));
+      }
+      std::sort(image.begin(), image.end());
+      std::sort(across.begin(), across.end());
+      return image == across;
+    }
+    case PartKey::kTopChord:
+    case PartKey::kBottomChord:
+    case PartKey::kDiagonal:
+      return rs.vertexShifts[k.a] && rs.vertexShifts[k.b];
+    case PartKey::kVertical:
+      return rs.vertexShifts[k.a];
+    case PartKey::kDualChord:
+      return rs.faceShifts[k.a] && rs.faceShifts[k.b];
+    case PartKey::kFaceWeb:
+      return rs.faceShifts[k.a] && rs.vertexShifts[k.b];
+  }
+  return false;
+}
+
 /// The image of a key under the shift by one column, or false where it is undefined.
 bool shiftKey(const PartKey& k, const RowStructure& rs, PartKey& out) {
   out = k;
@@ -112,8 +191,8 @@ bool shiftKey(const PartKey& k, const RowStructure& rs, PartKey& out) {
     out.b = mapEntity(k.b, k.faceB());
     if (out.b < 0) return false;
   }
-  const bool unordered = k.tag == PartKey::kTopChord || k.tag == PartKey::kBottomChord ||
-                         k.tag == PartKey::kDualChord;
+  const bool unordered =
+      k.tag == PartKey::kTopChord || k.tag == PartKey::kBottomChord || k.tag == PartKey::kDualChord;
   if (unordered && out.a > out.b) std::swap(out.a, out.b);
   return true;
 }
@@ -160,27 +239,35 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   model.jointWidthMm = options.jointWidthMm;
   model.nodeSetbackMm = options.nodeSetbackMm;
 
+  auto clock = std::chrono::steady_clock::now();
+  auto stage = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    model.stageSeconds.emplace_back(name, std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
   const QuadTopology topo = buildQuadTopology(input.mesh);
   auto rowsOr = buildRowStructure(topo, input);
   if (!rowsOr) return rowsOr.status();
   const RowStructure& rs = *rowsOr;
   std::vector<Vec3> V(input.mesh.points.size());
   for (size_t i = 0; i < V.size(); ++i) V[i] = input.mesh.points[i] * mm;
+  stage("topology");
   StructureParts sp = buildStructure(topo, V, model);
+  stage("structure");
   PanelSurfaceOptions pso;
   pso.type = options.panels;
   pso.jointWidthMm = options.jointWidthMm;
   pso.transitionSubdivision = options.transitionSubdivision;
   pso.toleranceMm = options.toleranceMm;
-  ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, rs, mm, pso, model));
+  ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, mm, pso, model));
 
+  stage("surfaces");
   // Parts, in the order panels, nodes, members; their shapes for the classification.
   const int nP = static_cast<int>(model.panels.size());
   const int nN = static_cast<int>(model.nodes.size());
   const int nM = static_cast<int>(model.members.size());
   std::vector<ShapeInput> shapes;
   std::vector<PartKey> keys;
-  std::vector<std::vector<int>> depV, depF;
   model.parts.reserve(nP + nN + nM);
   shapes.reserve(nP + nN + nM);
   for (int f = 0; f < nP; ++f) {
@@ -188,48 +275,39 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     p.kind = PartKind::kPanel;
     p.layer = Layer::kTop;
     p.element = f;
-    p.points = panelPoints(model.panels[f]);
     ShapeInput s;
-    s.points = p.points;
+    s.points = panelPoints(model.panels[f]);
     s.ordering = OrderingKind::kCycle;
     s.cycleLength = static_cast<int>(model.panels[f].surface.corners.size());
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back({PartKey::kPanel, f, -1});
-    depV.push_back({});
-    depF.push_back({f});
   }
   for (int n = 0; n < nN; ++n) {
     Part p;
     p.kind = PartKind::kNode;
     p.layer = model.nodes[n].layer;
     p.element = n;
-    p.points = nodePoints(model, n);
     ShapeInput s;
-    s.points = p.points;
+    s.points = nodePoints(model, n);
     s.ordering = OrderingKind::kStar;
     s.fixedCount = sp.nodeFixed[n];
     s.groupSize = sp.nodeGroup[n];
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back(sp.nodeKeys[n]);
-    depV.push_back(sp.nodeDepV[n]);
-    depF.push_back(sp.nodeDepF[n]);
   }
   for (int m = 0; m < nM; ++m) {
     Part p;
     p.kind = model.members[m].kind;
     p.layer = model.members[m].layer;
     p.element = m;
-    p.points = memberPoints(model.members[m]);
     ShapeInput s;
-    s.points = p.points;
+    s.points = memberPoints(model.members[m]);
     s.ordering = OrderingKind::kEnds;
     model.parts.push_back(std::move(p));
     shapes.push_back(std::move(s));
     keys.push_back(sp.memberKeys[m]);
-    depV.push_back(sp.memberDepV[m]);
-    depF.push_back(sp.memberDepF[m]);
   }
   const int nParts = static_cast<int>(model.parts.size());
   for (int i = 0; i < nParts; ++i) {
@@ -238,6 +316,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     model.parts[i].row = l.row;
   }
 
+  stage("parts");
   // Rows. Panels: every face strip of a row group, the whole group one unit. Nodes and members:
   // chains of parts whose entities the shift maps to another part's.
   std::vector<int> unitOf(nParts, -1);
@@ -245,8 +324,10 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     std::map<std::pair<int, int>, int> groupUnit;
     for (size_t s = 0; s < rs.strips.size(); ++s) {
       const FaceStrip& strip = rs.strips[s];
-      auto it = groupUnit.emplace(std::make_pair(strip.patch, strip.row),
-                                  static_cast<int>(groupUnit.size())).first;
+      auto it =
+          groupUnit
+              .emplace(std::make_pair(strip.patch, strip.row), static_cast<int>(groupUnit.size()))
+              .first;
       for (int f : strip.faces) unitOf[f] = it->second;
       Row row;
       row.kind = PartKind::kPanel;
@@ -259,14 +340,12 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     }
   }
   {
-    std::map<PartKey, int> partOfKey;
+    std::unordered_map<PartKey, int, PartKeyHash> partOfKey;
+    partOfKey.reserve(static_cast<size_t>(nParts - nP) * 2);
     for (int i = nP; i < nParts; ++i) partOfKey[keys[i]] = i;
     std::vector<int> succ(nParts, -1), pred(nParts, -1);
     for (int i = nP; i < nParts; ++i) {
-      bool ok = true;
-      for (int v : depV[i]) ok = ok && rs.vertexShifts[v];
-      for (int f : depF[i]) ok = ok && rs.faceShifts[f];
-      if (!ok) continue;
+      if (!shiftDetermined(keys[i], topo, rs, model)) continue;
       PartKey shifted;
       if (!shiftKey(keys[i], rs, shifted)) continue;
       auto it = partOfKey.find(shifted);
@@ -325,27 +404,65 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     row.stepAngle = -step;
     const double minus = residualOverOrderings(s0, s1, row.rotation(1));
     row.stepAngle = plus <= minus ? step : -step;
-    double worst = 0.0;
-    for (size_t k = 1; k < row.parts.size(); ++k)
-      worst = std::max(worst, residualOverOrderings(s0, shapes[row.parts[k]],
-                                                    row.rotation(static_cast<int>(k))));
-    row.rotationResidualMm = worst;
+  }
+  // The rows' rotations save the classification an alignment per part: from the unit's first
+  // shape (lowest part index) to each part of the row.
+  {
+    std::unordered_map<int, int> unitRep;
+    for (int i = 0; i < nParts; ++i)
+      if (unitOf[i] >= 0) unitRep.emplace(unitOf[i], i);
+    for (auto& row : model.rows) {
+      if (!row.hasRotation) continue;
+      int rep = unitRep[unitOf[row.parts.front()]];
+      auto at = std::find(row.parts.begin(), row.parts.end(), rep);
+      if (at == row.parts.end()) {  // a strip of a group whose first face is elsewhere
+        at = row.parts.begin();
+        rep = *at;
+      }
+      const int k0 = static_cast<int>(at - row.parts.begin());
+      double worst = 0.0;
+      for (size_t k = 0; k < row.parts.size(); ++k) {
+        const int part = row.parts[k];
+        if (part == rep) continue;
+        ShapeInput& s = shapes[part];
+        s.unitPlacement = row.rotation(static_cast<int>(k) - k0);
+        const double r = residualOverOrderings(shapes[rep], s, s.unitPlacement, &s.unitPerm);
+        s.hasUnitPlacement = true;  // checked (tolerance-independently) by the classification
+        worst = std::max(worst, r);
+      }
+      row.rotationResidualMm = worst;
+    }
   }
 
+  stage("rows");
   // Classification per kind.
   CongruenceOptions co;
   co.toleranceMm = options.toleranceMm;
   co.allowMirror = options.allowMirror;
-  for (PartKind kind : {PartKind::kPanel, PartKind::kNode, PartKind::kBeam, PartKind::kWeb}) {
-    std::vector<int> idx;
-    std::vector<ShapeInput> kindShapes;
-    for (int i = 0; i < nParts; ++i)
-      if (model.parts[i].kind == kind) {
-        idx.push_back(i);
-        kindShapes.push_back(shapes[i]);
-      }
+  // The kinds are independent: classified concurrently, assembled in order (deterministic).
+  const std::array<PartKind, 4> kinds{PartKind::kPanel, PartKind::kNode, PartKind::kBeam,
+                                      PartKind::kWeb};
+  std::array<std::vector<int>, 4> kindIdx;
+  std::array<std::vector<ShapeInput>, 4> kindShapesOf;
+  std::array<std::future<Classification>, 4> kindResult;
+  for (int i = 0; i < nParts; ++i) kindIdx[static_cast<int>(model.parts[i].kind)].push_back(i);
+  for (int q = 0; q < 4; ++q) {
+    if (kindIdx[q].empty()) continue;
+    kindShapesOf[q].reserve(kindIdx[q].size());
+    for (int i : kindIdx[q]) kindShapesOf[q].push_back(std::move(shapes[i]));
+    kindResult[q] =
+        std::async(std::launch::async, [&, q] { return classifyShapes(kindShapesOf[q], co); });
+  }
+  for (int q = 0; q < 4; ++q) {
+    const PartKind kind = kinds[q];
+    const std::vector<int>& idx = kindIdx[q];
     if (idx.empty()) continue;
-    const Classification cls = classifyShapes(kindShapes, co);
+    Classification cls = kindResult[q].get();
+    std::vector<ShapeInput>& kindShapes = kindShapesOf[q];
+    for (size_t k = 0; k < idx.size(); ++k)
+      model.parts[idx[k]].points = std::move(kindShapes[k].points);
+    kindShapes.clear();
+    kindShapes.shrink_to_fit();
     const int base = static_cast<int>(model.classes.size());
     for (size_t c = 0; c < cls.prototypes.size(); ++c) {
       CongruenceClass cc;
@@ -356,8 +473,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       switch (kind) {
         case PartKind::kPanel: {
           const Panel& p = model.panels[proto.element];
-          cc.localFrame = frameOf(p.centre, p.normal,
-                                  p.surface.corners[1] - p.surface.corners[0]);
+          cc.localFrame = frameOf(p.centre, p.normal, p.surface.corners[1] - p.surface.corners[0]);
           break;
         }
         case PartKind::kNode: {
@@ -382,24 +498,33 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
         cc.prototype.push_back(cc.localFrame.R.transpose() * (q - cc.localFrame.t));
       model.classes.push_back(std::move(cc));
     }
+    {
+      std::vector<int> sizes(cls.prototypes.size(), 0);
+      for (int c : cls.classOf) ++sizes[c];
+      for (size_t c = 0; c < sizes.size(); ++c) model.classes[base + c].members.reserve(sizes[c]);
+    }
     for (size_t k = 0; k < idx.size(); ++k) {
       const int part = idx[k];
       const int c = base + cls.classOf[k];
       CongruenceClass& cc = model.classes[c];
-      const Alignment& a = cls.alignments[k];
+      Alignment& a = cls.alignments[k];
       ClassMember m;
       m.part = part;
       m.placement.R = a.placement.R * cc.localFrame.R;
       m.placement.t = a.placement.R * cc.localFrame.t + a.placement.t;
-      m.correspondence = a.perm;
-      m.residualMm = residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm);
+      m.residualMm =
+          a.valid && a.perm.size() == cc.prototype.size() &&
+                  cc.prototype.size() == model.parts[part].points.size()
+              ? residualUnder(cc.prototype, model.parts[part].points, m.placement, a.perm)
+              : std::numeric_limits<double>::infinity();
+      m.correspondence = std::move(a.perm);
       if (!(m.residualMm <= options.toleranceMm)) {
         const Part& p = model.parts[part];
         if (p.rowIndex >= 0) {
           const Row& row = model.rows[p.rowIndex];
           return Status::invalidInput(
-              name + ": row_" + std::to_string(row.patch) + "_" + std::to_string(row.row) +
-              " (" + partKindName(row.kind) + "s, " + layerName(row.layer) +
+              name + ": row_" + std::to_string(row.patch) + "_" + std::to_string(row.row) + " (" +
+              partKindName(row.kind) + "s, " + layerName(row.layer) +
               ") is not one congruence class: a part is " + fmt(m.residualMm) +
               " mm from the row's shape (tolerance " + fmt(options.toleranceMm) + " mm)");
         }
@@ -420,6 +545,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
                                     std::to_string(row.row) + " (" + partKindName(row.kind) +
                                     "s) falls into more than one congruence class");
   }
+  stage("classification");
   // Ids: class id and the position in the class.
   for (auto& cc : model.classes)
     for (size_t k = 0; k < cc.members.size(); ++k)
@@ -433,7 +559,8 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       case PartKind::kPanel: {
         const Panel& p = model.panels[proto.element];
         const auto& c = p.surface.corners;
-        for (size_t i = 0; i < c.size(); ++i) d.edgeLengths.push_back((c[(i + 1) % c.size()] - c[i]).norm());
+        for (size_t i = 0; i < c.size(); ++i)
+          d.edgeLengths.push_back((c[(i + 1) % c.size()] - c[i]).norm());
         if (c.size() == 4) d.diagonals = {(c[2] - c[0]).norm(), (c[3] - c[1]).norm()};
         d.area = panelArea(p);
         d.planarityDeviation = p.planarityDeviation;
@@ -459,6 +586,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       }
     }
   }
+  stage("labels");
   return model;
 }
 

@@ -77,11 +77,12 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
   std::map<int, int> cornerId;
   std::map<std::pair<int, int>, int> edgeId;  // (edge, k along edges[e][0] -> [1])
   std::vector<Vec3> X;
-  std::vector<char> fixedV;
+  std::vector<char> fixedV, onBoundary;
   std::vector<std::vector<int>> faceGrid(nF);
   auto newVertex = [&](const Vec3& p, bool fixed) {
     X.push_back(p);
     fixedV.push_back(fixed);
+    onBoundary.push_back(0);
     return static_cast<int>(X.size()) - 1;
   };
   // Fixed faces first, so that shared edge points take the fixed face's position.
@@ -101,24 +102,40 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
           cornerK = a == 0 ? (b == 0 ? 0 : 3) : (b == 0 ? 1 : 2);
         if (cornerK >= 0) {
           auto it = cornerId.find(c[cornerK]);
-          id = it != cornerId.end() ? it->second
-                                    : (cornerId[c[cornerK]] = newVertex(panel.surface.corners[cornerK], true));
+          if (it != cornerId.end()) {
+            id = it->second;
+          } else {
+            id = cornerId[c[cornerK]] = newVertex(panel.surface.corners[cornerK], true);
+            onBoundary.back() = topo.boundary[c[cornerK]];
+          }
         } else if (b == 0 || a == n || b == n || a == 0) {
           // Edge k of the face and the local parameter along it from corner k.
           int k, tau;
-          if (b == 0) { k = 0; tau = a; }
-          else if (a == n) { k = 1; tau = b; }
-          else if (b == n) { k = 2; tau = n - a; }
-          else { k = 3; tau = n - b; }
+          if (b == 0) {
+            k = 0;
+            tau = a;
+          } else if (a == n) {
+            k = 1;
+            tau = b;
+          } else if (b == n) {
+            k = 2;
+            tau = n - a;
+          } else {
+            k = 3;
+            tau = n - b;
+          }
           const int e = topo.faceEdges[f][k];
           const int global = c[k] == topo.edges[e][0] ? tau : n - tau;
           auto it = edgeId.find({e, global});
           if (it != edgeId.end()) {
             id = it->second;
           } else {
+            // Free on an edge between two transition faces and on a transition face's boundary
+            // edge (smoothed along the boundary curve).
             const int g = topo.faceAcross(f, k);
-            const bool free = isSmooth[f] && g >= 0 && isSmooth[g];
+            const bool free = isSmooth[f] && (g < 0 || isSmooth[g]);
             id = edgeId[{e, global}] = newVertex(panel.surface.point(s, t), !free);
+            onBoundary.back() = g < 0;
           }
         } else {
           id = newVertex(panel.surface.point(s, t), !isSmooth[f]);
@@ -145,10 +162,15 @@ void smoothTransitionPanels(const QuadTopology& topo, const std::vector<int>& sm
   }
   using SpMat = Eigen::SparseMatrix<double>;
   std::vector<Eigen::Triplet<double>> tl;
+  // Uniform Laplacian; on the mesh boundary the Laplacian of the boundary curve (its two
+  // neighbours along the boundary), so that boundary points are smoothed along the boundary.
   for (int i = 0; i < N; ++i) {
     tl.emplace_back(i, i, 1.0);
-    const double w = adj[i].empty() ? 0.0 : 1.0 / adj[i].size();
-    for (int j : adj[i]) tl.emplace_back(i, j, -w);
+    std::vector<int> nb;
+    for (int j : adj[i])
+      if (!onBoundary[i] || onBoundary[j]) nb.push_back(j);
+    const double w = nb.empty() ? 0.0 : 1.0 / nb.size();
+    for (int j : nb) tl.emplace_back(i, j, -w);
   }
   SpMat L(N, N);
   L.setFromTriplets(tl.begin(), tl.end());
@@ -201,7 +223,8 @@ double planarityDeviation(const std::vector<Vec3>& pts) {
   c /= static_cast<double>(pts.size());
   Mat3 C = Mat3::Zero();
   for (const auto& p : pts) C += (p - c) * (p - c).transpose();
-  Eigen::SelfAdjointEigenSolver<Mat3> es(C);
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(C);
   const Vec3 n = es.eigenvectors().col(0);
   double d = 0.0;
   for (const auto& p : pts) d = std::max(d, std::abs((p - c).dot(n)));
@@ -232,8 +255,7 @@ double panelArea(const Panel& panel) {
   return area;
 }
 
-Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& input,
-                          const RowStructure& rows, double mmPerUnit,
+Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& input, double mmPerUnit,
                           const PanelSurfaceOptions& options, FabricationModel& model) {
   const int nF = static_cast<int>(topo.faces.size());
   for (int f = 0; f < nF; ++f)
@@ -243,8 +265,9 @@ Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& inpu
     for (int f = 0; f < nF; ++f) {
       Panel& panel = model.panels[f];
       if (panel.surface.corners.size() != 4) continue;
-      const RunPatch* rp =
-          input.facePatch.empty() || input.facePatch[f] < 0 ? nullptr : input.findPatch(input.facePatch[f]);
+      const RunPatch* rp = input.facePatch.empty() || input.facePatch[f] < 0
+                               ? nullptr
+                               : input.findPatch(input.facePatch[f]);
       if (!rp || rp->nU <= 0 || rp->nV <= 0) {
         smooth.push_back(f);
         continue;
@@ -292,7 +315,6 @@ Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& inpu
     const int n = std::max(2, options.transitionSubdivision + options.transitionSubdivision % 2);
     if (!smooth.empty()) smoothTransitionPanels(topo, smooth, n, model);
   }
-  (void)rows;
   const double h = 0.5 * options.jointWidthMm;
   for (int f = 0; f < nF; ++f) {
     Panel& p = model.panels[f];

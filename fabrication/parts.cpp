@@ -27,8 +27,9 @@ void finishMember(Member& m, double setbackMm) {
   for (int e = 0; e < 2; ++e) {
     const Vec3 out = e == 0 ? x : Vec3(-x);  // from the node into the member
     const Vec3& n = m.endNormals[e];
+    // Along the normal (a vertical web) the cut is normal to the member.
     const Vec3 proj = out - out.dot(n) * n;
-    const Vec3 dir = unitOr(proj, out);
+    const Vec3 dir = proj.norm() > 1e-9 ? Vec3(proj.normalized()) : out;
     m.endCuts[e].point = m.ends[e] + setbackMm * out;
     m.endCuts[e].normal = -dir;  // towards the node, away from the body
     m.endAngles[e] = std::acos(std::clamp(std::abs(out.dot(dir)), 0.0, 1.0));
@@ -43,9 +44,8 @@ void finishMember(Member& m, double setbackMm) {
   m.sectionFrame.col(2) = z;
   const Vec3 n0 = m.endNormals[0] - m.endNormals[0].dot(x) * x;
   const Vec3 n1 = m.endNormals[1] - m.endNormals[1].dot(x) * x;
-  m.twist = (n0.norm() > 1e-12 && n1.norm() > 1e-12)
-                ? std::atan2(x.dot(n0.cross(n1)), n0.dot(n1))
-                : 0.0;
+  m.twist =
+      (n0.norm() > 1e-12 && n1.norm() > 1e-12) ? std::atan2(x.dot(n0.cross(n1)), n0.dot(n1)) : 0.0;
 }
 
 }  // namespace
@@ -106,8 +106,6 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
   // Top nodes: one per vertex; normal from the fan of incident faces.
   model.nodes.assign(nV, Node{});
   sp.nodeKeys.resize(nV);
-  sp.nodeDepV.resize(nV);
-  sp.nodeDepF.resize(nV);
   for (int v = 0; v < nV; ++v) {
     Node& n = model.nodes[v];
     n.layer = Layer::kTop;
@@ -123,15 +121,11 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
     if (!topo.vertexFaces[v].empty()) fallback = model.panels[topo.vertexFaces[v][0]].normal;
     n.normal = unitOr(s, fallback);
     sp.nodeKeys[v] = {PartKey::kTopNode, v, -1};
-    sp.nodeDepV[v] = {v};
-    sp.nodeDepF[v] = topo.vertexFaces[v];
   }
   // Top chords: one per edge.
   const int nE = static_cast<int>(topo.edges.size());
   model.members.assign(nE, Member{});
   sp.memberKeys.resize(nE);
-  sp.memberDepV.resize(nE);
-  sp.memberDepF.resize(nE);
   for (int e = 0; e < nE; ++e) {
     Member& m = model.members[e];
     m.kind = PartKind::kBeam;
@@ -139,7 +133,6 @@ StructureParts buildStructure(const QuadTopology& topo, const std::vector<Vec3>&
     m.edge = e;
     m.nodes = {topo.edges[e][0], topo.edges[e][1]};
     sp.memberKeys[e] = {PartKey::kTopChord, topo.edges[e][0], topo.edges[e][1]};
-    sp.memberDepV[e] = {topo.edges[e][0], topo.edges[e][1]};
   }
   addSpaceFrame(topo, model, sp);
   // Member geometry from the nodes.
