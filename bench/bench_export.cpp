@@ -4,14 +4,14 @@
 // several export runs (load FABDIR + STEP + DXF with nesting + view + schedules) with the stage
 // times, and the sizes of the files. Targets: under 20 s, assembly.step under 20 MB.
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "examples/generators/c1_sweep.h"
 #include "exporters/export_fabrication.h"
@@ -52,9 +52,9 @@ double cpuSeconds() {
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const std::string frame = argc > 2 ? argv[2] : "square";
-  const double scale = 5.4;     // canopy of about 95 m x 38 m (profile length)
-  const int rows = 35;          // faces along the profile
-  const int columns = 100;      // faces along the three arcs together
+  const double scale = 5.4;  // canopy of about 95 m x 38 m (profile length)
+  const int rows = 35;       // faces along the profile
+  const int columns = 100;   // faces along the three arcs together
   const examples::C1Sweep sweep = examples::c1Canopy();
   double total = 0;
   for (double l : sweep.arcLengths) total += l;
@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_export: %s\n", model.status().message().c_str());
     return 1;
   }
-  const fs::path base = fs::temp_directory_path() / ("rotpatch_bench_export_" + std::to_string(::getpid()));
+  const fs::path base =
+      fs::temp_directory_path() / ("rotpatch_bench_export_" + std::to_string(::getpid()));
   fs::create_directories(base);
   const fs::path fab = base / "fab";
   Status st = fabrication::writeFabrication(fab.string(), model.value());
@@ -98,12 +99,24 @@ int main(int argc, char** argv) {
   }
   const auto& m = model.value();
   using fabrication::PartKind;
-  std::printf("input: c1 canopy, %zu patches, frame %s (depth 1500 mm), %d panels, %d nodes, %d beams, %d webs (%zu parts); "
-              "classes: %d panel, %d node, %d beam, %d web; fabricate %.2f s\n",
-              patches.size(), frame.c_str(), m.count(PartKind::kPanel), m.count(PartKind::kNode),
-              m.count(PartKind::kBeam), m.count(PartKind::kWeb), m.parts.size(),
-              m.classCount(PartKind::kPanel), m.classCount(PartKind::kNode),
-              m.classCount(PartKind::kBeam), m.classCount(PartKind::kWeb), fabricateSeconds);
+  std::printf(
+      "input: c1 canopy, %zu patches, frame %s (depth 1500 mm), %d panels, %d nodes, %d beams, %d "
+      "webs (%zu parts); "
+      "classes: %d panel, %d node, %d beam, %d web; fabricate %.2f s\n",
+      patches.size(), frame.c_str(), m.count(PartKind::kPanel), m.count(PartKind::kNode),
+      m.count(PartKind::kBeam), m.count(PartKind::kWeb), m.parts.size(),
+      m.classCount(PartKind::kPanel), m.classCount(PartKind::kNode), m.classCount(PartKind::kBeam),
+      m.classCount(PartKind::kWeb), fabricateSeconds);
+  t0 = std::chrono::steady_clock::now();
+  const double l0 = cpuSeconds();
+  auto loaded = fabrication::loadFabrication(fab.string());
+  std::printf("loadFabrication (parts.json + model.json, %.1f MB): %.2f s wall, %.2f s CPU\n",
+              (fs::file_size(fab / "parts.json") + fs::file_size(fab / "model.json")) / 1e6,
+              since(t0), cpuSeconds() - l0);
+  if (!loaded) {
+    std::fprintf(stderr, "bench_export: %s\n", loaded.status().message().c_str());
+    return 1;
+  }
   std::vector<double> times, cpu, stepT, dxfT, viewT, schedT;
   ExportReport last;
   for (int r = 0; r < runs; ++r) {
@@ -124,20 +137,23 @@ int main(int argc, char** argv) {
     last = report.value();
     std::printf("  run %d: %.2f s wall, %.2f s CPU\n", r + 1, dt, dc);
   }
-  std::printf("export (load + STEP + DXF + view + schedules), median of %d: %.2f s wall, %.2f s CPU "
-              "(target < 20 s)\n",
-              runs, median(times), median(cpu));
+  std::printf(
+      "export (load + STEP + DXF + view + schedules), median of %d: %.2f s wall, %.2f s CPU "
+      "(target < 20 s)\n",
+      runs, median(times), median(cpu));
   std::printf("  stages (median): STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n",
               median(stepT), median(dxfT), median(viewT), median(schedT));
-  std::printf("  STEP: %d prototypes, %d instances; assembly.step %.2f MB (target < 20 MB), "
-              "step/ %.2f MB\n",
-              last.stepPrototypes, last.stepInstances, fs::file_size(fab / "assembly.step") / 1e6,
-              directoryBytes(fab / "step") / 1e6);
-  std::printf("  sheets: %d of %.0f x %.0f mm, yield %.1f %%, %zu unplaced; sheets/ %.2f MB; "
-              "assembly.glb %.2f MB\n",
-              last.totals.sheets, 3000.0, 1500.0, 100 * last.totals.sheetYield,
-              last.totals.unplacedParts.size(), directoryBytes(fab / "sheets") / 1e6,
-              fs::file_size(fab / "assembly.glb") / 1e6);
+  std::printf(
+      "  STEP: %d prototypes, %d instances; assembly.step %.2f MB (target < 20 MB), "
+      "step/ %.2f MB\n",
+      last.stepPrototypes, last.stepInstances, fs::file_size(fab / "assembly.step") / 1e6,
+      directoryBytes(fab / "step") / 1e6);
+  std::printf(
+      "  sheets: %d of %.0f x %.0f mm, yield %.1f %%, %zu unplaced; sheets/ %.2f MB; "
+      "assembly.glb %.2f MB\n",
+      last.totals.sheets, 3000.0, 1500.0, 100 * last.totals.sheetYield,
+      last.totals.unplacedParts.size(), directoryBytes(fab / "sheets") / 1e6,
+      fs::file_size(fab / "assembly.glb") / 1e6);
   std::error_code ec;
   fs::remove_all(base, ec);
   return 0;

@@ -32,7 +32,8 @@ void registerExport(CLI::App& app) {
       exitCode() = reportFailure(report.status());
       return;
     }
-    for (const auto& p : report->totals.unplacedParts) warn(p + " is larger than a sheet: not nested");
+    for (const auto& p : report->totals.unplacedParts)
+      warn(p + " is larger than a sheet: not nested");
     printExportReport(o->dir, report.value());
   });
 }

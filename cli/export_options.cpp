@@ -7,15 +7,19 @@ namespace rotpatch::cli {
 
 void addExportFlags(CLI::App* cmd, ExportFlags& f) {
   cmd->add_flag("--step", f.step, "Write the STEP files (step/<class>.step, assembly.step)");
-  cmd->add_flag("--dxf", f.dxf, "Write the DXF sheets (sheets/panels_<i>.dxf, beams.dxf, nodes.dxf)");
+  cmd->add_flag("--dxf", f.dxf,
+                "Write the DXF sheets (sheets/panels_<i>.dxf, beams.dxf, nodes.dxf)");
   cmd->add_option("--sheet", f.sheet, "Stock sheet size WxH in mm (default 3000x1500)");
   cmd->add_option("--spacing", f.spacing, "Distance between nested parts, mm (default 10)");
   cmd->add_option("--margin", f.margin, "Distance of parts from the sheet edge, mm (default 10)");
-  cmd->add_option("--material", f.material, "Sheet material written on the sheets (default aluminium)");
-  cmd->add_option("--thickness", f.thickness, "Sheet thickness written on the sheets, mm (default 3)");
+  cmd->add_option("--material", f.material,
+                  "Sheet material written on the sheets (default aluminium)");
+  cmd->add_option("--thickness", f.thickness,
+                  "Sheet thickness written on the sheets, mm (default 3)");
   cmd->add_flag("--ap242", f.ap242, "STEP AP242 instead of AP214");
-  cmd->add_option("--beam-section", f.beamSection,
-                  "Section of beams and webs: rect:WxH, rect:W or circle:D in mm (default rect:60x120)");
+  cmd->add_option(
+      "--beam-section", f.beamSection,
+      "Section of beams and webs: rect:WxH, rect:W or circle:D in mm (default rect:60x120)");
   cmd->add_option("--panel-thickness", f.panelThickness,
                   "STEP panels as solids of this thickness in mm (default 0: surfaces)");
 }
@@ -36,7 +40,8 @@ Result<ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
   o.sheets.nesting.sheetHeight = std::strtod(h.c_str(), &end);
   const bool hOk = !h.empty() && end && *end == '\0';
   if (!wOk || !hOk || !(o.sheets.nesting.sheetWidth > 0) || !(o.sheets.nesting.sheetHeight > 0))
-    return Status::invalidInput("--sheet: expected WxH in mm (for example 3000x1500), got '" + f.sheet + "'");
+    return Status::invalidInput("--sheet: expected WxH in mm (for example 3000x1500), got '" +
+                                f.sheet + "'");
   o.sheets.nesting.spacing = f.spacing;
   o.sheets.nesting.margin = f.margin;
   o.sheets.material = f.material;
@@ -52,16 +57,18 @@ Result<ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
 
 void printExportReport(const std::string& dir, const ExportReport& r) {
   const auto& t = r.totals;
-  std::printf("%s: %zu files; %d panel classes (%d panels), %d node classes (%d nodes), "
-              "%d beam classes (%d beams), %d web classes (%d webs)\n",
-              dir.c_str(), r.files.size(), t.panelClasses, t.panels, t.nodeClasses, t.nodes,
-              t.beamClasses, t.beams, t.webClasses, t.webs);
+  std::printf(
+      "%s: %zu files; %d panel classes (%d panels), %d node classes (%d nodes), "
+      "%d beam classes (%d beams), %d web classes (%d webs)\n",
+      dir.c_str(), r.files.size(), t.panelClasses, t.panels, t.nodeClasses, t.nodes, t.beamClasses,
+      t.beams, t.webClasses, t.webs);
   std::printf("  panel area %.2f m2, beam length %.2f m, web length %.2f m\n", t.panelAreaM2,
               t.beamLengthM, t.webLengthM);
   if (t.sheets > 0 || !t.unplacedParts.empty())
-    std::printf("  %d sheets, yield %.1f %%, %zu panel(s) larger than a sheet, largest development "
-                "error %.3f mm\n",
-                t.sheets, 100.0 * t.sheetYield, t.unplacedParts.size(), t.maxDevelopmentErrorMm);
+    std::printf(
+        "  %d sheets, yield %.1f %%, %zu panel(s) larger than a sheet, largest development "
+        "error %.3f mm\n",
+        t.sheets, 100.0 * t.sheetYield, t.unplacedParts.size(), t.maxDevelopmentErrorMm);
   if (r.stepPrototypes > 0)
     std::printf("  STEP: %d prototypes, %d instances, assembly.step %.1f MB\n", r.stepPrototypes,
                 r.stepInstances, r.assemblyStepBytes / 1e6);

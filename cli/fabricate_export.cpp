@@ -16,11 +16,13 @@ void addFabricateExportFlags(CLI::App* cmd, FabricateExportFlags& f) {
   cmd->add_option("--frame", f.frame, "Fabrication: space frame none, square or diagonal")
       ->check(CLI::IsMember({"none", "square", "diagonal"}));
   cmd->add_option("--depth", f.depth, "Fabrication: distance between the frame's layers, mm");
-  cmd->add_flag("--no-diagonals", f.noDiagonals, "Fabrication: square frames without diagonal webs");
+  cmd->add_flag("--no-diagonals", f.noDiagonals,
+                "Fabrication: square frames without diagonal webs");
   cmd->add_option("--panels", f.panels, "Fabrication: panel surfaces bilinear or rotational")
       ->check(CLI::IsMember({"bilinear", "rotational"}));
   cmd->add_option("--joint-width", f.jointWidth, "Fabrication: joint width between panels, mm");
-  cmd->add_option("--node-setback", f.nodeSetback, "Fabrication: end cuts' distance from nodes, mm");
+  cmd->add_option("--node-setback", f.nodeSetback,
+                  "Fabrication: end cuts' distance from nodes, mm");
   cmd->add_flag("--allow-mirror", f.allowMirror, "Fabrication: mirror images may share a class");
   addExportFlags(cmd, f.exportFlags);
 }
@@ -36,7 +38,8 @@ fabrication::FabricationOptions fabricationOptionsFromFlags(const FabricateExpor
                                     : fabrication::FrameType::kNone;
   o.depthMm = f.depth;
   o.diagonals = !f.noDiagonals;
-  o.panels = f.panels == "rotational" ? fabrication::PanelType::kRotational : fabrication::PanelType::kBilinear;
+  o.panels = f.panels == "rotational" ? fabrication::PanelType::kRotational
+                                      : fabrication::PanelType::kBilinear;
   o.jointWidthMm = f.jointWidth;
   o.nodeSetbackMm = f.nodeSetback;
   return o;
@@ -48,7 +51,8 @@ int runFabricateExport(const std::string& runDir, const FabricateExportFlags& f)
   const std::string fab = (std::filesystem::path(runDir) / "fab").string();
   auto report = fabricateAndExport(runDir, fab, fabricationOptionsFromFlags(f), options.value());
   if (!report) return reportFailure(report.status());
-  for (const auto& p : report->totals.unplacedParts) warn(p + " is larger than a sheet: not nested");
+  for (const auto& p : report->totals.unplacedParts)
+    warn(p + " is larger than a sheet: not nested");
   printExportReport(fab, report.value());
   return kExitOk;
 }

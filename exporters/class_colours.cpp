@@ -12,12 +12,18 @@ std::array<double, 3> hsvToSrgb(double h, double s, double v) {
   const double f = h - std::floor(h);
   const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   switch (i) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
   }
 }
 
@@ -36,13 +42,13 @@ std::vector<std::array<double, 3>> classColours(const fabrication::FabricationMo
       transition = !c.members.empty();
       for (const auto& m : c.members) {
         const auto& part = model.parts[m.part];
-        transition = transition && part.element >= 0 &&
-                     model.panels[part.element].transition;
+        transition = transition && part.element >= 0 && model.panels[part.element].transition;
       }
     }
     switch (c.kind) {
       case PartKind::kPanel:
-        out.push_back(transition ? std::array<double, 3>{1.0, 1.0, 1.0} : hsvToSrgb(hue, 0.6, 0.95));
+        out.push_back(transition ? std::array<double, 3>{1.0, 1.0, 1.0}
+                                 : hsvToSrgb(hue, 0.6, 0.95));
         break;
       case PartKind::kBeam:
         out.push_back(hsvToSrgb(hue, 0.35, 0.6));

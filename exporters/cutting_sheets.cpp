@@ -123,7 +123,8 @@ Result<CuttingPlan> planCuttingSheets(const fabrication::FabricationModel& model
         return Status::invalidInput("class " + c.id + ": its flat pattern has no area");
       if (cf.pattern.developed) {
         if (!mirrored) ++plan.developedClasses;
-        plan.maxDevelopmentErrorMm = std::max(plan.maxDevelopmentErrorMm, cf.pattern.maxLengthErrorMm);
+        plan.maxDevelopmentErrorMm =
+            std::max(plan.maxDevelopmentErrorMm, cf.pattern.maxLengthErrorMm);
       }
       shape.outline = cf.pattern.outline;
       plan.shapes.push_back(std::move(shape));
@@ -133,7 +134,8 @@ Result<CuttingPlan> planCuttingSheets(const fabrication::FabricationModel& model
   auto nested = nestParts(plan.shapes, options.nesting);
   if (!nested) return nested.status();
   plan.nesting = std::move(nested.value());
-  for (const auto& [s, k] : plan.nesting.unplaced) plan.unplacedParts.push_back(plan.shapes[s].instanceIds[k]);
+  for (const auto& [s, k] : plan.nesting.unplaced)
+    plan.unplacedParts.push_back(plan.shapes[s].instanceIds[k]);
   return plan;
 }
 
@@ -164,8 +166,8 @@ DxfWriter panelSheetDxf(const fabrication::FabricationModel& model, const Cuttin
     // Two centred lines inside the largest inscribed circle found for the pattern (the texts
     // stay horizontal on the sheet, so the circle is what must hold them in any rotation).
     const double n = static_cast<double>(std::max(id.size(), label.size()));
-    const double h = std::min(options.maxTextHeightMm,
-                              0.9 * fp.labelRoom / std::sqrt(0.16 * n * n + 1.69));
+    const double h =
+        std::min(options.maxTextHeightMm, 0.9 * fp.labelRoom / std::sqrt(0.16 * n * n + 1.69));
     const Vec2 centre = p.apply(fp.labelPoint);
     dxf.addText(centre + Vec2(0, 0.65 * h), h, id, "ENGRAVE", DxfTextAlign::kCenter);
     dxf.addText(centre - Vec2(0, 0.65 * h), h, label, "LABEL", DxfTextAlign::kCenter);
@@ -179,12 +181,16 @@ DxfWriter beamsDxf(const fabrication::FabricationModel& model, const BeamSection
   dxf.addLayer("DETAIL", 1);
   dxf.addLayer("SHEET", 7);
   const double th = 10.0;
-  const double sectionWidth = section.shape == BeamSection::Shape::kCircular ? section.diameterMm : section.widthMm;
+  const double sectionWidth =
+      section.shape == BeamSection::Shape::kCircular ? section.diameterMm : section.widthMm;
   const std::string sectionText =
       section.shape == BeamSection::Shape::kCircular
           ? "circle " + fixed(section.diameterMm, 1)
           : "rect " + fixed(section.widthMm, 1) + "x" + fixed(section.heightMm, 1);
-  Table t{dxf, th, {0, 120, 220, 300, 420, 540, 660, 780, 880}, std::max(3.0 * th, sectionWidth + 2 * th)};
+  Table t{dxf,
+          th,
+          {0, 120, 220, 300, 420, 540, 660, 780, 880},
+          std::max(3.0 * th, sectionWidth + 2 * th)};
   dxf.addText(Vec2(0, 2 * th), 1.5 * th, "Cutting list: beams and webs (mm, degrees)", "LABEL");
   t.row({"class", "kind", "count", "length", "cut length", "end angle 0", "end angle 1", "twist",
          "section"},
@@ -236,7 +242,9 @@ DxfWriter nodesDxf(const fabrication::FabricationModel& model) {
   dxf.addLayer("DETAIL", 1);
   const double th = 10.0;
   Table t{dxf, th, {0, 120, 200, 300, 760}, 260.0};
-  dxf.addText(Vec2(0, 2 * th), 1.5 * th, "Nodes: angles between consecutive members and to the node normal (degrees)", "LABEL");
+  dxf.addText(Vec2(0, 2 * th), 1.5 * th,
+              "Nodes: angles between consecutive members and to the node normal (degrees)",
+              "LABEL");
   t.row({"class", "count", "members", "angles between members", "angles to normal"}, "LABEL");
   t.y -= 100.0;
   const double starX = 1300.0, arm = 100.0;
@@ -260,7 +268,8 @@ DxfWriter nodesDxf(const fabrication::FabricationModel& model) {
       if (q.norm() < 1e-9) continue;  // along the normal: a vertical
       q = q.normalized() * arm;
       dxf.addLine(centre, centre + q, "DETAIL");
-      dxf.addText(centre + 1.15 * q, 0.7 * th, std::to_string(k + 1), "DETAIL", DxfTextAlign::kCenter);
+      dxf.addText(centre + 1.15 * q, 0.7 * th, std::to_string(k + 1), "DETAIL",
+                  DxfTextAlign::kCenter);
     }
   }
   return dxf;

@@ -79,8 +79,8 @@ void tableHead(Out& o, const std::string& name, int handle, int count) {
   o.g(70, count);
 }
 
-void recordHead(Out& o, const std::string& type, const std::string& subclass, int handle,
-                int owner, int handleCode = 5) {
+void recordHead(Out& o, const std::string& type, const std::string& subclass, int handle, int owner,
+                int handleCode = 5) {
   o.g(0, type);
   o.h(handleCode, handle);
   o.h(330, owner);
@@ -517,7 +517,8 @@ std::string DxfWriter::str() const {
 Status DxfWriter::write(const std::string& path) const {
   std::string text = str();
   return writeFileAtomically(
-      path, [&](std::ostream& out) { return static_cast<bool>(out.write(text.data(), text.size())); },
+      path,
+      [&](std::ostream& out) { return static_cast<bool>(out.write(text.data(), text.size())); },
       true);
 }
 

@@ -36,9 +36,8 @@ class DxfWriter {
 
   /// A single-line TEXT of cap height `height` (mm) at `anchor`, rotated by `rotationDeg`
   /// degrees counter-clockwise. Characters outside printable ASCII are replaced by '?'.
-  void addText(const Vec2& anchor, double height, const std::string& text,
-               const std::string& layer, DxfTextAlign align = DxfTextAlign::kLeft,
-               double rotationDeg = 0.0);
+  void addText(const Vec2& anchor, double height, const std::string& text, const std::string& layer,
+               DxfTextAlign align = DxfTextAlign::kLeft, double rotationDeg = 0.0);
 
   /// Number of entities added so far.
   int numEntities() const { return static_cast<int>(entities_.size()); }

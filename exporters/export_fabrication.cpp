@@ -27,7 +27,8 @@ Status writeText(const std::string& path, const std::string& text) {
 /// File names of class ids: letters, digits, '-' and '_' kept.
 std::string fileName(const std::string& id) {
   std::string s;
-  for (char c : id) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  for (char c : id)
+    s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
   return s;
 }
 
@@ -61,7 +62,9 @@ class Staging {
     for (const auto& f : files) {
       if (f.rfind("step/", 0) == 0 || f.rfind("sheets/", 0) == 0) continue;
       fs::rename(fs::path(dir_) / f, fs::path(fabDir_) / f, ec);
-      if (ec) return Status::io((fs::path(fabDir_) / f).string() + ": cannot be written (" + ec.message() + ")");
+      if (ec)
+        return Status::io((fs::path(fabDir_) / f).string() + ": cannot be written (" +
+                          ec.message() + ")");
     }
     return Status::ok();
   }
@@ -79,7 +82,8 @@ Status validateExportOptions(const ExportOptions& o) {
     return Status::invalidInput("--sheet: width and height must be positive millimetres");
   if (!std::isfinite(n.spacing) || n.spacing < 0)
     return Status::invalidInput("--spacing: must be a non-negative number of millimetres");
-  if (!std::isfinite(n.margin) || n.margin < 0 || 2 * n.margin >= std::min(n.sheetWidth, n.sheetHeight))
+  if (!std::isfinite(n.margin) || n.margin < 0 ||
+      2 * n.margin >= std::min(n.sheetWidth, n.sheetHeight))
     return Status::invalidInput("--margin: leaves no usable area on the sheet");
   if (!std::isfinite(o.sheets.thicknessMm) || o.sheets.thicknessMm < 0)
     return Status::invalidInput("--thickness: must be a non-negative number of millimetres");
@@ -118,7 +122,8 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
     report.stepPrototypes = static_cast<int>(parts->prototypes.size());
     report.stepInstances = static_cast<int>(parts->instances.size());
     std::error_code ec;
-    report.assemblyStepBytes = static_cast<long long>(fs::file_size(staging.path("assembly.step"), ec));
+    report.assemblyStepBytes =
+        static_cast<long long>(fs::file_size(staging.path("assembly.step"), ec));
     report.stepSeconds = since(t0);
   }
 
@@ -133,10 +138,12 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
     ROTPATCH_RETURN_IF_ERROR(makeDirectories(staging.path("sheets")));
     for (int s = 0; s < plan.nesting.numSheets; ++s) {
       const std::string rel = "sheets/panels_" + std::to_string(s + 1) + ".dxf";
-      ROTPATCH_RETURN_IF_ERROR(panelSheetDxf(model, plan, s, options.sheets).write(staging.path(rel)));
+      ROTPATCH_RETURN_IF_ERROR(
+          panelSheetDxf(model, plan, s, options.sheets).write(staging.path(rel)));
       report.files.push_back(rel);
     }
-    ROTPATCH_RETURN_IF_ERROR(beamsDxf(model, options.stepOptions.beamSection).write(staging.path("sheets/beams.dxf")));
+    ROTPATCH_RETURN_IF_ERROR(
+        beamsDxf(model, options.stepOptions.beamSection).write(staging.path("sheets/beams.dxf")));
     report.files.push_back("sheets/beams.dxf");
     ROTPATCH_RETURN_IF_ERROR(nodesDxf(model).write(staging.path("sheets/nodes.dxf")));
     report.files.push_back("sheets/nodes.dxf");
@@ -168,14 +175,16 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
     ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.csv"), csv.value()));
     ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.json"), scheduleJson(in)));
     ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.md"), scheduleMarkdown(in)));
-    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md"}) report.files.push_back(f);
+    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md"})
+      report.files.push_back(f);
     report.scheduleSeconds = since(t0);
   }
   ROTPATCH_RETURN_IF_ERROR(staging.commit(report.files));
   return report;
 }
 
-Result<ExportReport> exportFabricationDirectory(const std::string& fabDir, const ExportOptions& options) {
+Result<ExportReport> exportFabricationDirectory(const std::string& fabDir,
+                                                const ExportOptions& options) {
   ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
   auto model = fabrication::loadFabrication(fabDir);
   if (!model) return model.status();

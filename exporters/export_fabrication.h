@@ -19,10 +19,10 @@ namespace rotpatch {
 
 /// Which outputs and how. With neither `step` nor `dxf` asked for, everything is written.
 struct ExportOptions {
-  bool step = true;       ///< step/<class>.step and assembly.step (--step)
-  bool dxf = true;        ///< sheets/*.dxf (--dxf)
-  bool view = true;       ///< assembly.glb
-  bool schedules = true;  ///< schedule.csv, schedule.json, schedule.md
+  bool step = true;            ///< step/<class>.step and assembly.step (--step)
+  bool dxf = true;             ///< sheets/*.dxf (--dxf)
+  bool view = true;            ///< assembly.glb
+  bool schedules = true;       ///< schedule.csv, schedule.json, schedule.md
   CuttingSheetOptions sheets;  ///< --sheet, --spacing, --material, --thickness
   StepOptions stepOptions;     ///< --ap242, --beam-section, --panel-thickness
 };

@@ -23,7 +23,8 @@ Plane leastSquaresPlane(const std::vector<Vec3>& pts, const Vec3& front) {
   Eigen::SelfAdjointEigenSolver<Mat3> es(C);
   pl.normal = es.eigenvectors().col(0).normalized();
   if (pl.normal.dot(front) < 0) pl.normal = -pl.normal;
-  for (const Vec3& p : pts) pl.deviation = std::max(pl.deviation, std::abs((p - pl.centre).dot(pl.normal)));
+  for (const Vec3& p : pts)
+    pl.deviation = std::max(pl.deviation, std::abs((p - pl.centre).dot(pl.normal)));
   return pl;
 }
 
@@ -170,7 +171,8 @@ FlatPattern flatPattern(const PanelSurfaceFunction& surface, const FlatPatternOp
     auto cost = [&](const Eigen::VectorXd& y) {
       double s = 0.0;
       for (size_t e = 0; e < edges.size(); ++e) {
-        const double r = (y.segment<2>(2 * edges[e].first) - y.segment<2>(2 * edges[e].second)).norm() - L[e];
+        const double r =
+            (y.segment<2>(2 * edges[e].first) - y.segment<2>(2 * edges[e].second)).norm() - L[e];
         s += r * r;
       }
       return s;
@@ -224,11 +226,30 @@ FlatPattern flatPattern(const PanelSurfaceFunction& surface, const FlatPatternOp
   normalisePose(q, q[idx(0, 0)], q[idx(n, 0)]);
 
   // The boundary, corner by corner; interior samples of straight sides are dropped.
-  const std::vector<std::vector<int>> sides = {
-      [&] { std::vector<int> s; for (int a = 0; a <= n; ++a) s.push_back(idx(a, 0)); return s; }(),
-      [&] { std::vector<int> s; for (int b = 0; b <= n; ++b) s.push_back(idx(n, b)); return s; }(),
-      [&] { std::vector<int> s; for (int a = n; a >= 0; --a) s.push_back(idx(a, n)); return s; }(),
-      [&] { std::vector<int> s; for (int b = n; b >= 0; --b) s.push_back(idx(0, b)); return s; }()};
+  const std::vector<std::vector<int>> sides = {[&] {
+                                                 std::vector<int> s;
+                                                 for (int a = 0; a <= n; ++a)
+                                                   s.push_back(idx(a, 0));
+                                                 return s;
+                                               }(),
+                                               [&] {
+                                                 std::vector<int> s;
+                                                 for (int b = 0; b <= n; ++b)
+                                                   s.push_back(idx(n, b));
+                                                 return s;
+                                               }(),
+                                               [&] {
+                                                 std::vector<int> s;
+                                                 for (int a = n; a >= 0; --a)
+                                                   s.push_back(idx(a, n));
+                                                 return s;
+                                               }(),
+                                               [&] {
+                                                 std::vector<int> s;
+                                                 for (int b = n; b >= 0; --b)
+                                                   s.push_back(idx(0, b));
+                                                 return s;
+                                               }()};
   double size = 0.0;
   for (const Vec2& p : q) size = std::max(size, p.norm());
   const double straightTol = 1e-9 * std::max(size, 1.0);
@@ -249,7 +270,8 @@ FlatPattern flatPattern(const PanelSurfaceFunction& surface, const FlatPatternOp
   return fp;
 }
 
-FlatPattern flatPatternPolygon(const std::vector<Vec3>& corners, const FlatPatternOptions& options) {
+FlatPattern flatPatternPolygon(const std::vector<Vec3>& corners,
+                               const FlatPatternOptions& options) {
   FlatPattern fp;
   const size_t n = corners.size();
   if (n < 3) return fp;

@@ -27,9 +27,9 @@ struct FlatPatternOptions {
 /// A panel's outline in the plane of the cutting sheet (mm), counter-clockwise seen from the
 /// panel's front, with corner 0 at the origin and corner 1 on the positive x axis.
 struct FlatPattern {
-  std::vector<Vec2> outline;     ///< closed polygon (the first point is not repeated)
-  std::vector<int> corners;      ///< index into outline of each corner of the panel
-  bool developed = false;        ///< false: planar, projected into its plane
+  std::vector<Vec2> outline;  ///< closed polygon (the first point is not repeated)
+  std::vector<int> corners;   ///< index into outline of each corner of the panel
+  bool developed = false;     ///< false: planar, projected into its plane
   /// Largest |developed length - length on the surface| over the edges of the sample grid
   /// (sides, cross edges and both diagonals of every cell), mm; for a planar panel the largest
   /// change of a side's length by the projection.
@@ -38,9 +38,9 @@ struct FlatPattern {
   double maxRelativeError = 0.0;
   /// Distance of the samples from their least-squares plane, mm.
   double planarityMm = 0.0;
-  double area = 0.0;             ///< of the outline, mm^2
+  double area = 0.0;               ///< of the outline, mm^2
   Vec2 labelPoint = Vec2::Zero();  ///< a point inside the outline, far from its sides
-  double labelRoom = 0.0;        ///< distance from labelPoint to the outline, mm
+  double labelRoom = 0.0;          ///< distance from labelPoint to the outline, mm
 };
 
 /// The surface of a quad panel on the parameter square: corner 0 at (0, 0), 1 at (1, 0),
@@ -48,7 +48,8 @@ struct FlatPattern {
 using PanelSurfaceFunction = std::function<Vec3(double s, double t)>;
 
 /// Flat pattern of a quad panel given by its surface.
-FlatPattern flatPattern(const PanelSurfaceFunction& surface, const FlatPatternOptions& options = {});
+FlatPattern flatPattern(const PanelSurfaceFunction& surface,
+                        const FlatPatternOptions& options = {});
 
 /// Flat pattern of a polygon panel with straight sides (corners in order, counter-clockwise seen
 /// from the front): projected into the corners' least-squares plane.

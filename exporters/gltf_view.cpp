@@ -58,7 +58,8 @@ MeshData panelMesh(const fabrication::Panel& panel, const Local& L, int n) {
   const int w = n + 1;
   std::vector<Vec3> P(w * w);
   for (int b = 0; b <= n; ++b)
-    for (int a = 0; a <= n; ++a) P[b * w + a] = L.point(s.point(static_cast<double>(a) / n, static_cast<double>(b) / n));
+    for (int a = 0; a <= n; ++a)
+      P[b * w + a] = L.point(s.point(static_cast<double>(a) / n, static_cast<double>(b) / n));
   for (int b = 0; b <= n; ++b)
     for (int a = 0; a <= n; ++a) {
       const Vec3 du = P[b * w + std::min(a + 1, n)] - P[b * w + std::max(a - 1, 0)];
@@ -85,8 +86,10 @@ MeshData memberMesh(const fabrication::Member& mem, const Local& L, const BeamSe
   if (z.norm() < 1e-9) z = x.unitOrthogonal();
   z.normalize();
   const Vec3 y = z.cross(x);
-  const double hw = 0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm : sec.widthMm);
-  const double hh = 0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm : sec.heightMm);
+  const double hw =
+      0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm : sec.widthMm);
+  const double hh =
+      0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm : sec.heightMm);
   const Vec3 corners[4] = {-hw * y - hh * z, hw * y - hh * z, hw * y + hh * z, -hw * y + hh * z};
   Vec3 end[2][4];
   for (int e = 0; e < 2; ++e) {
@@ -144,10 +147,12 @@ Status writeAssemblyGlb(const std::string& path, const fabrication::FabricationM
     while (bin.size() % 4) bin.push_back('\0');
     const size_t offset = bin.size();
     bin.append(static_cast<const char*>(data), bytes);
-    views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
     return static_cast<int>(views.size()) - 1;
   };
-  const double hub = options.hubRadiusMm > 0 ? options.hubRadiusMm : 0.75 * options.section.size() + 10.0;
+  const double hub =
+      options.hubRadiusMm > 0 ? options.hubRadiusMm : 0.75 * options.section.size() + 10.0;
   json children = json::array();
   for (size_t ci = 0; ci < model.classes.size(); ++ci) {
     const auto& c = model.classes[ci];
@@ -180,22 +185,33 @@ Status writeAssemblyGlb(const std::string& path, const fabrication::FabricationM
     const int nv = addView(mesh.normals.data(), mesh.normals.size() * sizeof(float), 34962);
     const int iv = addView(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), 34963);
     const int pa = static_cast<int>(accessors.size());
-    accessors.push_back({{"bufferView", pv}, {"componentType", 5126}, {"count", mesh.count()}, {"type", "VEC3"},
-                         {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
-    accessors.push_back({{"bufferView", nv}, {"componentType", 5126}, {"count", mesh.count()}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", iv}, {"componentType", 5125}, {"count", mesh.indices.size()}, {"type", "SCALAR"}});
+    accessors.push_back({{"bufferView", pv},
+                         {"componentType", 5126},
+                         {"count", mesh.count()},
+                         {"type", "VEC3"},
+                         {"min", {lo[0], lo[1], lo[2]}},
+                         {"max", {hi[0], hi[1], hi[2]}}});
+    accessors.push_back(
+        {{"bufferView", nv}, {"componentType", 5126}, {"count", mesh.count()}, {"type", "VEC3"}});
+    accessors.push_back({{"bufferView", iv},
+                         {"componentType", 5125},
+                         {"count", mesh.indices.size()},
+                         {"type", "SCALAR"}});
     const auto col = ci < colours.size() ? colours[ci] : std::array<double, 3>{0.8, 0.8, 0.8};
-    materials.push_back({{"name", c.id},
-                         {"doubleSided", true},
-                         {"pbrMetallicRoughness",
-                          {{"baseColorFactor", {srgbToLinear(col[0]), srgbToLinear(col[1]), srgbToLinear(col[2]), 1.0}},
-                           {"metallicFactor", 0.0},
-                           {"roughnessFactor", 0.8}}}});
+    materials.push_back(
+        {{"name", c.id},
+         {"doubleSided", true},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor",
+            {srgbToLinear(col[0]), srgbToLinear(col[1]), srgbToLinear(col[2]), 1.0}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 0.8}}}});
     const int meshIndex = static_cast<int>(meshes.size());
     meshes.push_back({{"name", c.id},
-                      {"primitives", {{{"attributes", {{"POSITION", pa}, {"NORMAL", pa + 1}}},
-                                       {"indices", pa + 2},
-                                       {"material", static_cast<int>(materials.size()) - 1}}}}});
+                      {"primitives",
+                       {{{"attributes", {{"POSITION", pa}, {"NORMAL", pa + 1}}},
+                         {"indices", pa + 2},
+                         {"material", static_cast<int>(materials.size()) - 1}}}}});
     for (const auto& m : c.members) {
       const Mat3& R = m.placement.R;
       const Vec3& t = m.placement.t;
@@ -206,9 +222,11 @@ Status writeAssemblyGlb(const std::string& path, const fabrication::FabricationM
     }
   }
   // Root: millimetres to metres, z up to y up: (x, y, z) -> 0.001 (x, z, -y).
-  json root = {{"name", "structure"},
-               {"matrix", {0.001, 0.0, 0.0, 0.0, 0.0, 0.0, -0.001, 0.0, 0.0, 0.001, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0}},
-               {"children", children}};
+  json root = {
+      {"name", "structure"},
+      {"matrix",
+       {0.001, 0.0, 0.0, 0.0, 0.0, 0.0, -0.001, 0.0, 0.0, 0.001, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0}},
+      {"children", children}};
   nodes.insert(nodes.begin(), root);
   j["scenes"] = {{{"nodes", {0}}}};
   j["nodes"] = nodes;
@@ -236,7 +254,8 @@ Status writeAssemblyGlb(const std::string& path, const fabrication::FabricationM
   u32(out, 0x004E4942u);
   out += bin;
   return writeFileAtomically(
-      path, [&](std::ostream& s) { return static_cast<bool>(s.write(out.data(), out.size())); }, true);
+      path, [&](std::ostream& s) { return static_cast<bool>(s.write(out.data(), out.size())); },
+      true);
 }
 
 }  // namespace rotpatch

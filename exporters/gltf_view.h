@@ -16,11 +16,11 @@ namespace rotpatch {
 
 /// What goes into the view.
 struct GltfViewOptions {
-  int panelSamples = 8;       ///< quads per side of a curved panel's triangulation
-  bool members = true;        ///< beams and webs as prisms of the section, cut at their ends
-  bool nodes = true;          ///< nodes as low-poly spheres of the hub radius
-  BeamSection section;        ///< members' cross-section (mm)
-  double hubRadiusMm = 0.0;   ///< 0: as StepOptions (0.75 of the section size + 10 mm)
+  int panelSamples = 8;      ///< quads per side of a curved panel's triangulation
+  bool members = true;       ///< beams and webs as prisms of the section, cut at their ends
+  bool nodes = true;         ///< nodes as low-poly spheres of the hub radius
+  BeamSection section;       ///< members' cross-section (mm)
+  double hubRadiusMm = 0.0;  ///< 0: as StepOptions (0.75 of the section size + 10 mm)
 };
 
 /// Writes the view atomically; colours: one sRGB colour per class of model.classes. Errors

@@ -1,12 +1,12 @@
 #include "exporters/nesting.h"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <libnest2d/libnest2d.hpp>
 #include <numeric>
 #include <thread>
-#include <atomic>
 
 namespace rotpatch {
 
@@ -46,9 +46,9 @@ std::vector<Vec2> convexHull(std::vector<Vec2> p) {
 struct Prepared {
   Vec2 centre = Vec2::Zero();  ///< mm, subtracted from the outline
   ln::PolygonImpl polygon;
-  double area = 0.0;        ///< of the outline, mm^2
-  double hullArea = 0.0;    ///< of the hull, mm^2
-  bool fits = false;        ///< fits the usable sheet in some allowed rotation
+  double area = 0.0;      ///< of the outline, mm^2
+  double hullArea = 0.0;  ///< of the hull, mm^2
+  bool fits = false;      ///< fits the usable sheet in some allowed rotation
   /// The first allowed rotation in which it fits (radians). libnest2d places the first part
   /// of a sheet in its initial rotation without trying the others.
   double initialRotation = 0.0;
@@ -90,7 +90,8 @@ class Nester {
       for (size_t si = next++; si < n; si = next++)
         if (prep_[si].fits) patterns[si] = repeatPattern(static_cast<int>(si));
     };
-    const size_t threads = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
+    const size_t threads =
+        std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
     std::vector<std::thread> pool;
     for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
     work();
@@ -162,7 +163,8 @@ class Nester {
       for (double d : o_.rotationsDeg) {
         const double a = d * kPi / 180.0, ca = std::cos(a), sa = std::sin(a);
         Eigen::AlignedBox2d box;
-        for (const Vec2& q : hull) box.extend(Vec2(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y()));
+        for (const Vec2& q : hull)
+          box.extend(Vec2(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y()));
         const Vec2 size = box.sizes();
         if (!p.fits && size.x() <= usableW && size.y() <= usableH) {
           p.fits = true;
@@ -226,8 +228,10 @@ class Nester {
       Placer placer(bin_);
       placer.configure(config_);
       for (int k = 0; k < tries; ++k) {
-        if (placer.pack(items[k])) placed.push_back(k);
-        else break;  // congruent copies: the next one does not fit either
+        if (placer.pack(items[k]))
+          placed.push_back(k);
+        else
+          break;  // congruent copies: the next one does not fit either
       }
       placer.clearItems();  // applies the final alignment to the items
     }
@@ -327,8 +331,7 @@ Result<NestingResult> nestParts(const std::vector<NestShape>& shapes,
   if (!finite(options.margin) || options.margin < 0 ||
       2.0 * options.margin >= std::min(options.sheetWidth, options.sheetHeight))
     return Status::invalidInput("nesting: the sheet margin leaves no usable area");
-  if (options.rotationsDeg.empty())
-    return Status::invalidInput("nesting: no rotation allowed");
+  if (options.rotationsDeg.empty()) return Status::invalidInput("nesting: no rotation allowed");
   if (!(options.unitsPerMm > 0) ||
       std::max(options.sheetWidth, options.sheetHeight) * options.unitsPerMm > 1e12)
     return Status::invalidInput("--sheet: too large");

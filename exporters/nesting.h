@@ -42,10 +42,10 @@ struct NestShape {
 /// Where one instance went: sheet point = R(rotation) * outline point + translation, with the
 /// sheet's lower-left corner at (0, 0) and the sheet spanning [0, width] x [0, height].
 struct NestPlacement {
-  int shape = -1;     ///< index into the input shapes
-  int instance = -1;  ///< index into that shape's instanceIds
-  int sheet = -1;     ///< 0-based sheet index
-  double rotation = 0.0;  ///< radians, counter-clockwise
+  int shape = -1;                   ///< index into the input shapes
+  int instance = -1;                ///< index into that shape's instanceIds
+  int sheet = -1;                   ///< 0-based sheet index
+  double rotation = 0.0;            ///< radians, counter-clockwise
   Vec2 translation = Vec2::Zero();  ///< mm
 
   /// The transformed point (mm, sheet coordinates).

@@ -19,7 +19,8 @@ std::string num(double x, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, x);
   std::string s = buf;
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s = s.substr(1);
+  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos)
+    s = s.substr(1);
   return s;
 }
 
@@ -139,8 +140,9 @@ Result<std::string> scheduleCsvWithQuantities(const ScheduleInput& in, const std
     if (!line.empty()) lines.push_back(line);
   const auto& model = *in.model;
   if (lines.size() != model.classes.size() + 1)
-    return Status::internal("schedule.csv: " + std::to_string(lines.size() - (lines.empty() ? 0 : 1)) +
-                            " rows for " + std::to_string(model.classes.size()) + " classes");
+    return Status::internal(
+        "schedule.csv: " + std::to_string(lines.size() - (lines.empty() ? 0 : 1)) + " rows for " +
+        std::to_string(model.classes.size()) + " classes");
   const auto q = quantities(in);
   std::ostringstream out;
   out << lines[0]
@@ -162,25 +164,31 @@ std::string scheduleJson(const ScheduleInput& in) {
   const auto q = quantities(in);
   json j;
   j["units"] = "mm";
-  j["totals"] = {{"panel_classes", t.panelClasses},   {"panels", t.panels},
-                 {"node_classes", t.nodeClasses},     {"nodes", t.nodes},
-                 {"beam_classes", t.beamClasses},     {"beams", t.beams},
-                 {"web_classes", t.webClasses},       {"webs", t.webs},
-                 {"panel_area_m2", t.panelAreaM2},    {"flat_area_m2", t.flatAreaM2},
-                 {"beam_length_m", t.beamLengthM},    {"web_length_m", t.webLengthM},
-                 {"cut_length_m", t.cutLengthM},      {"sheets", t.sheets},
-                 {"sheet_yield", t.sheetYield},       {"max_development_error_mm", t.maxDevelopmentErrorMm}};
+  j["totals"] = {
+      {"panel_classes", t.panelClasses}, {"panels", t.panels},
+      {"node_classes", t.nodeClasses},   {"nodes", t.nodes},
+      {"beam_classes", t.beamClasses},   {"beams", t.beams},
+      {"web_classes", t.webClasses},     {"webs", t.webs},
+      {"panel_area_m2", t.panelAreaM2},  {"flat_area_m2", t.flatAreaM2},
+      {"beam_length_m", t.beamLengthM},  {"web_length_m", t.webLengthM},
+      {"cut_length_m", t.cutLengthM},    {"sheets", t.sheets},
+      {"sheet_yield", t.sheetYield},     {"max_development_error_mm", t.maxDevelopmentErrorMm}};
   j["unplaced_parts"] = t.unplacedParts;
-  j["sheet"] = {{"width_mm", in.sheets.nesting.sheetWidth}, {"height_mm", in.sheets.nesting.sheetHeight},
-                {"spacing_mm", in.sheets.nesting.spacing}, {"margin_mm", in.sheets.nesting.margin},
-                {"material", in.sheets.material}, {"thickness_mm", in.sheets.thicknessMm}};
+  j["sheet"] = {
+      {"width_mm", in.sheets.nesting.sheetWidth}, {"height_mm", in.sheets.nesting.sheetHeight},
+      {"spacing_mm", in.sheets.nesting.spacing},  {"margin_mm", in.sheets.nesting.margin},
+      {"material", in.sheets.material},           {"thickness_mm", in.sheets.thicknessMm}};
   j["section"] = sectionText(in.section);
   json classes = json::array();
   for (size_t ci = 0; ci < model.classes.size(); ++ci) {
     const auto& c = model.classes[ci];
     const auto& d = c.dimensions;
-    json jc = {{"id", c.id}, {"kind", fabrication::partKindName(c.kind)}, {"count", c.count()},
-               {"material", q[ci].material}, {"quantity", q[ci].quantity}, {"quantity_unit", q[ci].unit},
+    json jc = {{"id", c.id},
+               {"kind", fabrication::partKindName(c.kind)},
+               {"count", c.count()},
+               {"material", q[ci].material},
+               {"quantity", q[ci].quantity},
+               {"quantity_unit", q[ci].unit},
                {"max_residual_mm", c.maxResidualMm}};
     if (c.kind == PartKind::kPanel) {
       jc["edge_lengths_mm"] = d.edgeLengths;
@@ -230,7 +238,8 @@ std::string scheduleMarkdown(const ScheduleInput& in) {
   std::ostringstream s;
   s << "# Fabrication schedule\n\n";
   s << "All dimensions in millimetres. Classes are congruent within " << num(model.toleranceMm, 3)
-    << " mm" << (model.allowMirror ? " (mirror images allowed)" : " (rigid motions only)") << ".\n\n";
+    << " mm" << (model.allowMirror ? " (mirror images allowed)" : " (rigid motions only)")
+    << ".\n\n";
   s << "## Totals\n\n| | classes | parts |\n|---|---:|---:|\n";
   s << "| panels | " << t.panelClasses << " | " << t.panels << " |\n";
   s << "| nodes | " << t.nodeClasses << " | " << t.nodes << " |\n";
@@ -241,23 +250,27 @@ std::string scheduleMarkdown(const ScheduleInput& in) {
   if (t.flatAreaM2 > 0) s << "| total flat pattern area | " << num(t.flatAreaM2, 2) << " m2 |\n";
   s << "| total beam length | " << num(t.beamLengthM, 2) << " m |\n";
   if (t.webClasses > 0) s << "| total web length | " << num(t.webLengthM, 2) << " m |\n";
-  s << "| total cut length of members (" << sectionText(in.section) << ") | " << num(t.cutLengthM, 2) << " m |\n";
+  s << "| total cut length of members (" << sectionText(in.section) << ") | "
+    << num(t.cutLengthM, 2) << " m |\n";
   if (in.plan) {
     s << "| sheets used (" << num(in.sheets.nesting.sheetWidth, 0) << " x "
       << num(in.sheets.nesting.sheetHeight, 0) << " mm, " << in.sheets.material << " "
       << num(in.sheets.thicknessMm, 1) << " mm) | " << t.sheets << " |\n";
     s << "| sheet yield | " << num(100.0 * t.sheetYield, 1) << " % |\n";
-    s << "| largest development error of curved panels | " << num(t.maxDevelopmentErrorMm, 3) << " mm |\n";
+    s << "| largest development error of curved panels | " << num(t.maxDevelopmentErrorMm, 3)
+      << " mm |\n";
     s << "\n";
     if (t.unplacedParts.empty()) {
       s << "Every panel is on a sheet.\n";
     } else {
       s << "**" << t.unplacedParts.size() << " panel(s) larger than a sheet, not nested:** ";
-      for (size_t k = 0; k < t.unplacedParts.size(); ++k) s << (k ? ", " : "") << t.unplacedParts[k];
+      for (size_t k = 0; k < t.unplacedParts.size(); ++k)
+        s << (k ? ", " : "") << t.unplacedParts[k];
       s << ".\n";
     }
   }
-  s << "\n## Classes\n\n| class | kind | count | key dimensions | quantity |\n|---|---|---:|---|---:|\n";
+  s << "\n## Classes\n\n| class | kind | count | key dimensions | quantity "
+       "|\n|---|---|---:|---|---:|\n";
   for (size_t ci = 0; ci < model.classes.size(); ++ci) {
     const auto& c = model.classes[ci];
     const auto& d = c.dimensions;
@@ -272,7 +285,8 @@ std::string scheduleMarkdown(const ScheduleInput& in) {
             num(d.endAngles[0] * kDeg, 1) + " / " + num(d.endAngles[1] * kDeg, 1) + " deg";
     }
     s << "| " << c.id << " | " << fabrication::partKindName(c.kind) << " | " << c.count() << " | "
-      << key << " | " << num(q[ci].quantity, q[ci].unit == "pcs" ? 0 : 2) << " " << q[ci].unit << " |\n";
+      << key << " | " << num(q[ci].quantity, q[ci].unit == "pcs" ? 0 : 2) << " " << q[ci].unit
+      << " |\n";
   }
   return s.str();
 }

@@ -18,13 +18,13 @@ struct ScheduleTotals {
   int nodeClasses = 0, nodes = 0;
   int beamClasses = 0, beams = 0;
   int webClasses = 0, webs = 0;
-  double panelAreaM2 = 0.0;      ///< sum of the panels' surface areas, m^2
-  double flatAreaM2 = 0.0;       ///< sum of the flat patterns' areas, m^2
-  double beamLengthM = 0.0;      ///< node-to-node length of all beams (chords), m
-  double webLengthM = 0.0;       ///< node-to-node length of all webs, m
-  double cutLengthM = 0.0;       ///< cut length of all beams and webs, m
+  double panelAreaM2 = 0.0;  ///< sum of the panels' surface areas, m^2
+  double flatAreaM2 = 0.0;   ///< sum of the flat patterns' areas, m^2
+  double beamLengthM = 0.0;  ///< node-to-node length of all beams (chords), m
+  double webLengthM = 0.0;   ///< node-to-node length of all webs, m
+  double cutLengthM = 0.0;   ///< cut length of all beams and webs, m
   int sheets = 0;
-  double sheetYield = 0.0;       ///< placed flat area over the sheets' area
+  double sheetYield = 0.0;  ///< placed flat area over the sheets' area
   std::vector<std::string> unplacedParts;
   double maxDevelopmentErrorMm = 0.0;
 };

@@ -1,8 +1,8 @@
 #include "exporters/step_assembly.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <map>
 
@@ -77,15 +77,16 @@ std::string renumber(const std::string& body, const Map& map, int digits = 0) {
     if (!quoted && c == '#' && i + 1 < n && std::isdigit(static_cast<unsigned char>(body[i + 1]))) {
       long id = 0;
       size_t k = i + 1;
-      while (k < n && std::isdigit(static_cast<unsigned char>(body[k]))) id = id * 10 + (body[k++] - '0');
+      while (k < n && std::isdigit(static_cast<unsigned char>(body[k])))
+        id = id * 10 + (body[k++] - '0');
       out += '#';
       out += std::to_string(map(id));
       i = k - 1;
       continue;
     }
-    const bool startsNumber =
-        std::isdigit(static_cast<unsigned char>(c)) ||
-        ((c == '-' || c == '+') && i + 1 < n && std::isdigit(static_cast<unsigned char>(body[i + 1])));
+    const bool startsNumber = std::isdigit(static_cast<unsigned char>(c)) ||
+                              ((c == '-' || c == '+') && i + 1 < n &&
+                               std::isdigit(static_cast<unsigned char>(body[i + 1])));
     const bool afterName = i > 0 && (std::isalnum(static_cast<unsigned char>(body[i - 1])) ||
                                      body[i - 1] == '_' || body[i - 1] == '.');
     if (!quoted && digits > 0 && startsNumber && !afterName) {
@@ -128,10 +129,14 @@ std::vector<long> references(const std::string& body) {
 std::string quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else if (c == '\\') out += "\\\\";
-    else if (static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127) out += c;
-    else out += '?';
+    if (c == '\'')
+      out += "''";
+    else if (c == '\\')
+      out += "\\\\";
+    else if (static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127)
+      out += c;
+    else
+      out += '?';
   }
   return out + "'";
 }
@@ -258,7 +263,8 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
     if (!parseStepText(texts[i], files[i]) || files[i].entities.empty())
       return Status::internal("assembly: prototype " + std::to_string(i) + " is not a STEP file");
     if (!findRefs(files[i], refs[i]))
-      return Status::internal("assembly: prototype " + std::to_string(i) + " has no placeable product");
+      return Status::internal("assembly: prototype " + std::to_string(i) +
+                              " has no placeable product");
   }
   // The application protocol and context of the first file serve every product.
   long appProtocol = 0, appContext = 0;
@@ -266,7 +272,8 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
     if (startsWith(e.body, "APPLICATION_PROTOCOL_DEFINITION(")) appProtocol = e.id;
     if (startsWith(e.body, "APPLICATION_CONTEXT(")) appContext = e.id;
   }
-  if (appProtocol == 0 || appContext == 0) return Status::internal("assembly: no application context");
+  if (appProtocol == 0 || appContext == 0)
+    return Status::internal("assembly: no application context");
 
   std::string out;
   out.reserve(texts.size() * 20000 + instances.size() * 560 + 4096);
@@ -315,28 +322,41 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
         continue;
       emit(out, map[e.id], renumber(e.body, lookup, kPrototypeDigits));
     }
-    if (bad) return Status::internal("assembly: prototype " + std::to_string(f) + " refers to a missing entity");
+    if (bad)
+      return Status::internal("assembly: prototype " + std::to_string(f) +
+                              " refers to a missing entity");
   }
 
   // The structure's product.
   const long pdc = next++, pc = next++, prod = next++, pdf = next++, pd = next++, pds = next++;
-  const long rep = next++, sdr = next++, cat = next++, origin = next++, o0 = next++, oz = next++, ox = next++;
+  const long rep = next++, sdr = next++, cat = next++, origin = next++, o0 = next++, oz = next++,
+             ox = next++;
   const long firstInstance = next;
   constexpr int kPerInstance = 9;
   next += kPerInstance * static_cast<long>(instances.size());
   const long ctx = maps[0][refs[0].context];
-  emit(out, pdc, "PRODUCT_DEFINITION_CONTEXT('part definition',#" + std::to_string(globalContext) + ",'design')");
+  emit(out, pdc,
+       "PRODUCT_DEFINITION_CONTEXT('part definition',#" + std::to_string(globalContext) +
+           ",'design')");
   emit(out, pc, "PRODUCT_CONTEXT('',#" + std::to_string(globalContext) + ",'mechanical')");
-  emit(out, prod, "PRODUCT(" + quote(name) + "," + quote(name) + ",'',(#" + std::to_string(pc) + "))");
+  emit(out, prod,
+       "PRODUCT(" + quote(name) + "," + quote(name) + ",'',(#" + std::to_string(pc) + "))");
   emit(out, pdf, "PRODUCT_DEFINITION_FORMATION('','',#" + std::to_string(prod) + ")");
-  emit(out, pd, "PRODUCT_DEFINITION('design','',#" + std::to_string(pdf) + ",#" + std::to_string(pdc) + ")");
+  emit(out, pd,
+       "PRODUCT_DEFINITION('design','',#" + std::to_string(pdf) + ",#" + std::to_string(pdc) + ")");
   emit(out, pds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(pd) + ")");
   std::string items = "#" + std::to_string(origin);
-  for (size_t k = 0; k < instances.size(); ++k) items += ",#" + std::to_string(firstInstance + kPerInstance * static_cast<long>(k));
-  emit(out, rep, "SHAPE_REPRESENTATION(''," + std::string("(") + items + "),#" + std::to_string(ctx) + ")");
-  emit(out, sdr, "SHAPE_DEFINITION_REPRESENTATION(#" + std::to_string(pds) + ",#" + std::to_string(rep) + ")");
+  for (size_t k = 0; k < instances.size(); ++k)
+    items += ",#" + std::to_string(firstInstance + kPerInstance * static_cast<long>(k));
+  emit(out, rep,
+       "SHAPE_REPRESENTATION(''," + std::string("(") + items + "),#" + std::to_string(ctx) + ")");
+  emit(
+      out, sdr,
+      "SHAPE_DEFINITION_REPRESENTATION(#" + std::to_string(pds) + ",#" + std::to_string(rep) + ")");
   emit(out, cat, "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#" + std::to_string(prod) + "))");
-  emit(out, origin, "AXIS2_PLACEMENT_3D('',#" + std::to_string(o0) + ",#" + std::to_string(oz) + ",#" + std::to_string(ox) + ")");
+  emit(out, origin,
+       "AXIS2_PLACEMENT_3D('',#" + std::to_string(o0) + ",#" + std::to_string(oz) + ",#" +
+           std::to_string(ox) + ")");
   emit(out, o0, "CARTESIAN_POINT('',(0.,0.,0.))");
   emit(out, oz, "DIRECTION('',(0.,0.,1.))");
   emit(out, ox, "DIRECTION('',(1.,0.,0.))");
@@ -347,25 +367,34 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
     const PrototypeRefs& r = refs[in.prototype];
     const auto& map = maps[in.prototype];
     const long b = firstInstance + kPerInstance * static_cast<long>(k);
-    const long axis = b, point = b + 1, dz = b + 2, dx = b + 3, idt = b + 4, rr = b + 5, nauo = b + 6,
-               ipds = b + 7, cdsr = b + 8;
+    const long axis = b, point = b + 1, dz = b + 2, dx = b + 3, idt = b + 4, rr = b + 5,
+               nauo = b + 6, ipds = b + 7, cdsr = b + 8;
     const Vec3 z = in.R.col(2), x = in.R.col(0);
     auto triple = [](const Vec3& v) {
-      return "(" + stepReal(v.x(), kPlacementDigits) + "," + stepReal(v.y(), kPlacementDigits) + "," +
-             stepReal(v.z(), kPlacementDigits) + ")";
+      return "(" + stepReal(v.x(), kPlacementDigits) + "," + stepReal(v.y(), kPlacementDigits) +
+             "," + stepReal(v.z(), kPlacementDigits) + ")";
     };
-    emit(out, axis, "AXIS2_PLACEMENT_3D('',#" + std::to_string(point) + ",#" + std::to_string(dz) + ",#" + std::to_string(dx) + ")");
+    emit(out, axis,
+         "AXIS2_PLACEMENT_3D('',#" + std::to_string(point) + ",#" + std::to_string(dz) + ",#" +
+             std::to_string(dx) + ")");
     emit(out, point, "CARTESIAN_POINT(''," + triple(in.t) + ")");
     emit(out, dz, "DIRECTION(''," + triple(z) + ")");
     emit(out, dx, "DIRECTION(''," + triple(x) + ")");
-    emit(out, idt, "ITEM_DEFINED_TRANSFORMATION('','',#" + std::to_string(map.at(r.originAxis)) + ",#" + std::to_string(axis) + ")");
-    emit(out, rr, "(REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(map.at(r.shapeRepresentation)) + ",#" +
-                      std::to_string(rep) + ")REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
-                      std::to_string(idt) + ")SHAPE_REPRESENTATION_RELATIONSHIP())");
-    emit(out, nauo, "NEXT_ASSEMBLY_USAGE_OCCURRENCE(" + quote(std::to_string(k + 1)) + "," + quote(in.name) +
-                        ",'',#" + std::to_string(pd) + ",#" + std::to_string(map.at(r.productDefinition)) + ",$)");
+    emit(out, idt,
+         "ITEM_DEFINED_TRANSFORMATION('','',#" + std::to_string(map.at(r.originAxis)) + ",#" +
+             std::to_string(axis) + ")");
+    emit(out, rr,
+         "(REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(map.at(r.shapeRepresentation)) +
+             ",#" + std::to_string(rep) + ")REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
+             std::to_string(idt) + ")SHAPE_REPRESENTATION_RELATIONSHIP())");
+    emit(out, nauo,
+         "NEXT_ASSEMBLY_USAGE_OCCURRENCE(" + quote(std::to_string(k + 1)) + "," + quote(in.name) +
+             ",'',#" + std::to_string(pd) + ",#" + std::to_string(map.at(r.productDefinition)) +
+             ",$)");
     emit(out, ipds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(nauo) + ")");
-    emit(out, cdsr, "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(#" + std::to_string(rr) + ",#" + std::to_string(ipds) + ")");
+    emit(out, cdsr,
+         "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(#" + std::to_string(rr) + ",#" +
+             std::to_string(ipds) + ")");
   }
   out += "ENDSEC;\nEND-ISO-10303-21;\n";
   return out;

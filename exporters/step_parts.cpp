@@ -2,8 +2,8 @@
 
 namespace rotpatch {
 
-using fabrication::PartKind;
 using fabrication::PanelSurfaceType;
+using fabrication::PartKind;
 
 namespace {
 
@@ -24,7 +24,8 @@ fabrication::PanelSurface localSurface(const fabrication::PanelSurface& s, const
   out.axisPoint = f.point(s.axisPoint);
   out.axisDir = f.vector(s.axisDir).normalized();
   for (int i = 0; i < out.profileControlPoints.rows(); ++i)
-    out.profileControlPoints.row(i) = f.point(s.profileControlPoints.row(i).transpose()).transpose();
+    out.profileControlPoints.row(i) =
+        f.point(s.profileControlPoints.row(i).transpose()).transpose();
   if (f.mirror()) {
     // M R(a, theta) M^-1 = R(M a, -theta) for a reflection M.
     out.angle0 = -s.angle0;
@@ -52,7 +53,8 @@ Result<StepPrototype> classPrototype(const fabrication::FabricationModel& model,
   switch (c.kind) {
     case PartKind::kPanel: {
       if (e < 0 || e >= static_cast<int>(model.panels.size()))
-        return Status::invalidInput("class " + c.id + ": prototype part " + part.id + " is no panel");
+        return Status::invalidInput("class " + c.id + ": prototype part " + part.id +
+                                    " is no panel");
       const auto& panel = model.panels[e];
       p.kind = StepShapeKind::kPanel;
       fabrication::PanelSurface s = panel.surface;
@@ -68,7 +70,8 @@ Result<StepPrototype> classPrototype(const fabrication::FabricationModel& model,
     case PartKind::kBeam:
     case PartKind::kWeb: {
       if (e < 0 || e >= static_cast<int>(model.members.size()))
-        return Status::invalidInput("class " + c.id + ": prototype part " + part.id + " is no member");
+        return Status::invalidInput("class " + c.id + ": prototype part " + part.id +
+                                    " is no member");
       const auto& m = model.members[e];
       p.kind = StepShapeKind::kBeam;
       p.beamEnds = {f.point(m.ends[0]), f.point(m.ends[1])};
@@ -81,7 +84,8 @@ Result<StepPrototype> classPrototype(const fabrication::FabricationModel& model,
     }
     case PartKind::kNode: {
       if (e < 0 || e >= static_cast<int>(model.nodes.size()))
-        return Status::invalidInput("class " + c.id + ": prototype part " + part.id + " is no node");
+        return Status::invalidInput("class " + c.id + ": prototype part " + part.id +
+                                    " is no node");
       const auto& n = model.nodes[e];
       p.kind = StepShapeKind::kNode;
       p.nodePosition = f.point(n.position);
@@ -105,7 +109,8 @@ Result<StepParts> stepParts(const fabrication::FabricationModel& model,
   const Mat3 M = Vec3(1, 1, -1).asDiagonal();
   for (size_t ci = 0; ci < model.classes.size(); ++ci) {
     const auto& c = model.classes[ci];
-    const std::array<double, 3> colour = ci < colours.size() ? colours[ci] : std::array<double, 3>{0.8, 0.8, 0.8};
+    const std::array<double, 3> colour =
+        ci < colours.size() ? colours[ci] : std::array<double, 3>{0.8, 0.8, 0.8};
     int proper = -1, mirrored = -1;
     for (const auto& m : c.members) {
       if (m.part < 0 || m.part >= static_cast<int>(model.parts.size()))

@@ -16,8 +16,8 @@ namespace rotpatch {
 /// Prototypes and instances for writeStepFiles.
 struct StepParts {
   std::vector<StepPrototype> prototypes;
-  std::vector<int> prototypeClass;  ///< per prototype: index into model.classes
-  std::vector<bool> mirrored;       ///< per prototype: the mirror image of its class prototype
+  std::vector<int> prototypeClass;      ///< per prototype: index into model.classes
+  std::vector<bool> mirrored;           ///< per prototype: the mirror image of its class prototype
   std::vector<StepInstance> instances;  ///< one per class member, in class then member order
 };
 

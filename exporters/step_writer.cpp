@@ -1,28 +1,26 @@
 #include "exporters/step_writer.h"
 
-#include "exporters/step_assembly.h"
-#include "geometry/atomic_file.h"
-
-#include "geometry/rotational_patch.h"
+#include <unistd.h>
 
 #include <APIHeaderSection_MakeHeader.hxx>
-#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
-#include <BRepBuilderAPI_MakeWire.hxx>
-#include <BRep_Tool.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeSolid.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
-#include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepCheck_Analyzer.hxx>
+#include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Eigen/Dense>
 #include <GeomAPI_PointsToBSplineSurface.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
@@ -50,26 +48,26 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <TopoDS_Shell.hxx>
-#include <gp_Circ.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <gp_Ax2.hxx>
-#include <gp_Pln.hxx>
-
-#include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <atomic>
+#include <gp_Ax2.hxx>
+#include <gp_Circ.hxx>
+#include <gp_Pln.hxx>
 #include <mutex>
-#include <thread>
 #include <sstream>
+#include <thread>
 
-#include <unistd.h>
+#include "exporters/step_assembly.h"
+#include "geometry/atomic_file.h"
+#include "geometry/rotational_patch.h"
 
 namespace rotpatch {
 
@@ -117,7 +115,7 @@ Handle(Geom_BSplineCurve) profileCurve(const MatX3& ctrl, double v0, double v1) 
 }
 
 /// Orients a face so that its normal at the middle of its parameter range points to `front`.
-TopoDS_Face orientTo(TopoDS_Face face, const Handle(Geom_Surface)& s, double u0, double u1,
+TopoDS_Face orientTo(TopoDS_Face face, const Handle(Geom_Surface) & s, double u0, double u1,
                      double v0, double v1, const Vec3& front) {
   gp_Pnt p;
   gp_Vec du, dv;
@@ -127,7 +125,7 @@ TopoDS_Face orientTo(TopoDS_Face face, const Handle(Geom_Surface)& s, double u0,
   return face;
 }
 
-TopoDS_Face makeFace(const Handle(Geom_Surface)& s, double u0, double u1, double v0, double v1,
+TopoDS_Face makeFace(const Handle(Geom_Surface) & s, double u0, double u1, double v0, double v1,
                      const Vec3& front) {
   BRepBuilderAPI_MakeFace mk(s, u0, u1, v0, v1, kTol);
   if (!mk.IsDone()) throw ShapeError{"cannot build the panel face"};
@@ -190,7 +188,8 @@ TopoDS_Shape panelShape(const StepPrototype& p, const StepOptions& o) {
       TColStd_Array1OfInteger mults(1, 2);
       mults.SetValue(1, 2);
       mults.SetValue(2, 2);
-      Handle(Geom_BSplineSurface) b = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 1, 1);
+      Handle(Geom_BSplineSurface) b =
+          new Geom_BSplineSurface(poles, knots, knots, mults, mults, 1, 1);
       face = makeFace(b, 0, 1, 0, 1, p.panelFront);
       break;
     }
@@ -353,7 +352,8 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
   const Vec3 start = a - E * x;
   const double length = L + 2 * E;
   TopoDS_Shape body =
-      BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(start), dir(x), dir(y)), 0.5 * sec.diameterMm, length).Shape();
+      BRepPrimAPI_MakeCylinder(gp_Ax2(pnt(start), dir(x), dir(y)), 0.5 * sec.diameterMm, length)
+          .Shape();
   const double big = 2.0 * (length + sec.size());
   TopTools_ListOfShape args, tools;
   args.Append(body);
@@ -409,7 +409,8 @@ std::vector<std::vector<Vec3>> convexPolyhedron(const Vec3& c, const std::vector
     const Vec3 u = normals[q].unitOrthogonal(), w = normals[q].cross(u);
     std::vector<std::pair<double, Vec3>> order;
     for (const Vec3& v : on) order.push_back({std::atan2((v - m).dot(w), (v - m).dot(u)), v});
-    std::sort(order.begin(), order.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    std::sort(order.begin(), order.end(),
+              [](const auto& l, const auto& r) { return l.first < r.first; });
     for (const auto& ov : order) faces[q].push_back(c + ov.second);
     ++count;
   }
@@ -442,13 +443,15 @@ TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
   double minAngle = 3.14159265358979323846;
   for (size_t i = 0; i < dirs.size(); ++i)
     for (size_t k = 0; k < normals.size(); ++k)
-      if (k != i) minAngle = std::min(minAngle, std::acos(std::clamp(dirs[i].dot(normals[k]), -1.0, 1.0)));
+      if (k != i)
+        minAngle = std::min(minAngle, std::acos(std::clamp(dirs[i].dot(normals[k]), -1.0, 1.0)));
   if (minAngle < 1e-2) throw ShapeError{"two members of the node point the same way"};
   // Round stubs of half the section's smaller extent, thinner where members are close so that
-  // each fits on its facet (a facet reaches h tan(angle / 2) from its centre towards a neighbour's).
-  const double rho = 0.5 * (sec.shape == BeamSection::Shape::kCircular
-                                ? sec.diameterMm
-                                : std::min(sec.widthMm, sec.heightMm));
+  // each fits on its facet (a facet reaches h tan(angle / 2) from its centre towards a
+  // neighbour's).
+  const double rho =
+      0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
+                                                        : std::min(sec.widthMm, sec.heightMm));
   const double h = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * size + 10.0;
   const double stub = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * h;
   const double scale = std::min(0.5, 0.98 * h * std::tan(0.5 * minAngle) / rho);
@@ -467,9 +470,10 @@ TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
     z.normalize();
     const Vec3 y = z.cross(d);
     // A round stub (a spigot) of half the section's smaller extent.
-    const double r = 0.5 * scale * (sec.shape == BeamSection::Shape::kCircular
-                                        ? sec.diameterMm
-                                        : std::min(sec.widthMm, sec.heightMm));
+    const double r =
+        0.5 * scale *
+        (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
+                                                    : std::min(sec.widthMm, sec.heightMm));
     BRepBuilderAPI_MakePolygon outer;
     for (const Vec3& q : hub[k]) outer.Add(pnt(q));
     outer.Close();
@@ -545,7 +549,8 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
       }
     }
   };
-  const size_t threads = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
+  const size_t threads =
+      std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<size_t>(n, 1));
   std::vector<std::thread> pool;
   for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
@@ -555,7 +560,7 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
   return shapes;
 }
 
-TDF_Label addPrototype(const Handle(TDocStd_Document)& doc, const StepPrototype& p,
+TDF_Label addPrototype(const Handle(TDocStd_Document) & doc, const StepPrototype& p,
                        const TopoDS_Shape& s) {
   Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
   Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
@@ -567,9 +572,10 @@ TDF_Label addPrototype(const Handle(TDocStd_Document)& doc, const StepPrototype&
 
 /// Writes the document with the schema and unit set in the order OpenCASCADE honours, a fixed
 /// header (no timestamps), to a temporary file renamed into place.
-Status writeDocument(const Handle(TDocStd_Document)& doc, const std::string& path,
+Status writeDocument(const Handle(TDocStd_Document) & doc, const std::string& path,
                      const std::string& productName, const StepOptions& o) {
-  Interface_Static::SetCVal("write.step.schema", o.schema == StepSchema::kAP242 ? "AP242DIS" : "AP214IS");
+  Interface_Static::SetCVal("write.step.schema",
+                            o.schema == StepSchema::kAP242 ? "AP242DIS" : "AP214IS");
   Interface_Static::SetCVal("write.step.unit", "MM");
   Interface_Static::SetIVal("write.step.assembly", 1);
   // No 2D curves on the surfaces (pcurves): readers recompute them, and they are most of the
@@ -595,7 +601,8 @@ Status writeDocument(const Handle(TDocStd_Document)& doc, const std::string& pat
   header.SetDescriptionValue(1, new TCollection_HAsciiString("rotpatch fabrication output, mm"));
   header.Apply(model);
   static int counter = 0;
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   if (writer.Write(tmp.c_str()) != IFSelect_RetDone) {
     std::remove(tmp.c_str());
     return Status::io(path + ": cannot be written");
@@ -620,7 +627,8 @@ Result<BeamSection> parseBeamSection(const std::string& text) {
     v = std::strtod(t.c_str(), &end);
     return !t.empty() && end && *end == '\0' && std::isfinite(v) && v > 0;
   };
-  const std::string bad = "--beam-section: expected rect:WxH, rect:W or circle:D in mm, got '" + text + "'";
+  const std::string bad =
+      "--beam-section: expected rect:WxH, rect:W or circle:D in mm, got '" + text + "'";
   if (text.rfind("circle:", 0) == 0) {
     s.shape = BeamSection::Shape::kCircular;
     if (!positive(text.substr(7), s.diameterMm)) return Status::invalidInput(bad);
@@ -676,8 +684,9 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
     std::vector<std::string> texts(assemble ? prototypes.size() : 0);
     for (size_t i = 0; i < prototypes.size(); ++i) {
       if (prototypePaths[i].empty() && !assemble) continue;
-      const std::string path =
-          prototypePaths[i].empty() ? assemblyPath + ".prototype." + std::to_string(i) : prototypePaths[i];
+      const std::string path = prototypePaths[i].empty()
+                                   ? assemblyPath + ".prototype." + std::to_string(i)
+                                   : prototypePaths[i];
       where = path;
       Handle(TDocStd_Document) doc = newDocument();
       addPrototype(doc, prototypes[i], built[i]);
@@ -709,9 +718,13 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
       }
       auto text = assembleStepText(texts, assemblyName, parts);
       if (!text) return Status::internal(assemblyPath + ": " + text.status().message());
-      return writeFileAtomically(assemblyPath, [&](std::ostream& o) {
-        return static_cast<bool>(o.write(text->data(), static_cast<std::streamsize>(text->size())));
-      }, true);
+      return writeFileAtomically(
+          assemblyPath,
+          [&](std::ostream& o) {
+            return static_cast<bool>(
+                o.write(text->data(), static_cast<std::streamsize>(text->size())));
+          },
+          true);
     }
     // No prototype: an empty assembly through XCAF.
     Handle(TDocStd_Document) doc = newDocument();

@@ -23,9 +23,9 @@ enum class StepSchema { kAP214, kAP242 };
 struct BeamSection {
   enum class Shape { kRectangular, kCircular };
   Shape shape = Shape::kRectangular;
-  double widthMm = 60.0;     ///< rectangular: along the section frame's y
-  double heightMm = 120.0;   ///< rectangular: along the section frame's z (the node normal)
-  double diameterMm = 100.0; ///< circular
+  double widthMm = 60.0;      ///< rectangular: along the section frame's y
+  double heightMm = 120.0;    ///< rectangular: along the section frame's z (the node normal)
+  double diameterMm = 100.0;  ///< circular
   /// The largest extent of the section, mm.
   double size() const;
 };
@@ -55,7 +55,7 @@ enum class StepShapeKind { kPanel, kBeam, kNode };
 
 /// One class prototype, in its local frame (mm).
 struct StepPrototype {
-  std::string name;   ///< the class id ("P-07"), the product name
+  std::string name;                             ///< the class id ("P-07"), the product name
   std::array<double, 3> colour{0.8, 0.8, 0.8};  ///< sRGB in [0, 1]
   StepShapeKind kind = StepShapeKind::kPanel;
   // kPanel
@@ -76,8 +76,8 @@ struct StepPrototype {
 
 /// One part in the assembly: the prototype and the proper rigid motion that takes it there.
 struct StepInstance {
-  int prototype = -1;  ///< index into the prototypes
-  std::string name;    ///< the part id ("P-07-03")
+  int prototype = -1;                ///< index into the prototypes
+  std::string name;                  ///< the part id ("P-07-03")
   fabrication::Placement placement;  ///< det R = +1
 };
 

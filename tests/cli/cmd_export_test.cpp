@@ -31,8 +31,9 @@ TEST(CmdExport, WritesAllOutputsByDefault) {
   auto r = testing::runCommand("'" + testing::cliPath() + "' export '" + fab + "'");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("panel classes"), std::string::npos) << r.out;
-  for (const char* f : {"assembly.step", "assembly.glb", "schedule.csv", "schedule.json", "schedule.md",
-                        "sheets/panels_1.dxf", "sheets/beams.dxf", "sheets/nodes.dxf", "step/P-1.step"})
+  for (const char* f :
+       {"assembly.step", "assembly.glb", "schedule.csv", "schedule.json", "schedule.md",
+        "sheets/panels_1.dxf", "sheets/beams.dxf", "sheets/nodes.dxf", "step/P-1.step"})
     EXPECT_TRUE(fs::exists(fs::path(fab) / f)) << f;
 }
 
@@ -42,7 +43,8 @@ TEST(CmdExport, StepOrDxfAlone) {
   auto r = testing::runCommand("'" + testing::cliPath() + "' export '" + fab + "' --step --ap242");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(fs::exists(fs::path(fab) / "assembly.step"));
-  EXPECT_NE(testing::readText((fs::path(fab) / "assembly.step").string()).find("AP242"), std::string::npos);
+  EXPECT_NE(testing::readText((fs::path(fab) / "assembly.step").string()).find("AP242"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(fs::path(fab) / "sheets"));
   EXPECT_FALSE(fs::exists(fs::path(fab) / "assembly.glb"));
   r = testing::runCommand("'" + testing::cliPath() + "' export '" + fab +

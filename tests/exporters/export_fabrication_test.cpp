@@ -6,11 +6,11 @@
 #include "exporters/export_fabrication.h"
 
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include <filesystem>
 #include <map>
 #include <set>
-#include <tiny_gltf.h>
 
 #include "fabrication/fabrication_io.h"
 #include "tests/exporters/export_fixture.h"
@@ -33,7 +33,8 @@ json readJson(const std::string& path) {
 
 std::vector<Vec3> jsonPoints(const json& a) {
   std::vector<Vec3> p;
-  for (const auto& q : a) p.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+  for (const auto& q : a)
+    p.emplace_back(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
   return p;
 }
 
@@ -78,7 +79,8 @@ TEST(ExportFabrication, WritesEveryOutput) {
   for (const auto& c : m.classes) EXPECT_TRUE(fs::exists(e.file("step/" + c.id + ".step"))) << c.id;
   const int sheets = e.report.totals.sheets;
   ASSERT_GT(sheets, 0);
-  for (int i = 1; i <= sheets; ++i) EXPECT_TRUE(fs::exists(e.file("sheets/panels_" + std::to_string(i) + ".dxf")));
+  for (int i = 1; i <= sheets; ++i)
+    EXPECT_TRUE(fs::exists(e.file("sheets/panels_" + std::to_string(i) + ".dxf")));
   EXPECT_FALSE(fs::exists(e.file("sheets/panels_" + std::to_string(sheets + 1) + ".dxf")));
   for (const char* f : {"assembly.step", "sheets/beams.dxf", "sheets/nodes.dxf", "assembly.glb",
                         "schedule.csv", "schedule.json", "schedule.md", "parts.json"})
@@ -135,13 +137,15 @@ TEST(ExportFabrication, PanelSheetsReadCleanlyAndHoldEveryPanelOnce) {
       cuts.push_back(pts);
     }
     EXPECT_EQ(sheetOutlines, 1);
-    EXPECT_EQ(testing::expectSeparated(cuts, nest.spacing - tol, name), 0) << "no two parts overlap";
+    EXPECT_EQ(testing::expectSeparated(cuts, nest.spacing - tol, name), 0)
+        << "no two parts overlap";
     bool sheetText = false;
     for (const auto& t : j["texts"]) {
       const std::string text = t["text"];
       const Vec2 at(t["position"][0].get<double>(), t["position"][1].get<double>());
       if (t["layer"] == "SHEET") {
-        sheetText = text == "sheet " + std::to_string(i) + "/" + std::to_string(n) + ", aluminium, 3.0 mm";
+        sheetText =
+            text == "sheet " + std::to_string(i) + "/" + std::to_string(n) + ", aluminium, 3.0 mm";
         continue;
       }
       int inside = 0;
@@ -189,7 +193,8 @@ TEST(ExportFabrication, BeamAndNodeSheetsListEveryClass) {
     }
     const bool beams = std::string(file).find("beams") != std::string::npos;
     for (const auto& c : e.model.classes) {
-      const bool member = c.kind == fabrication::PartKind::kBeam || c.kind == fabrication::PartKind::kWeb;
+      const bool member =
+          c.kind == fabrication::PartKind::kBeam || c.kind == fabrication::PartKind::kWeb;
       if (member != beams || (!beams && c.kind != fabrication::PartKind::kNode)) continue;
       ASSERT_TRUE(rows.count(c.id)) << c.id << " missing";
       const auto& row = rows[c.id];
@@ -269,7 +274,8 @@ void checkAssembly(const Exported& e) {
     EXPECT_TRUE(testing::validShape(p.shape)) << p.name;
   }
   EXPECT_EQ(assemblies, 1);
-  for (const auto& [id, c] : classById) EXPECT_TRUE(products.count(id) || products.count(id + "-mirror")) << id;
+  for (const auto& [id, c] : classById)
+    EXPECT_TRUE(products.count(id) || products.count(id + "-mirror")) << id;
   EXPECT_EQ(products.size(), static_cast<size_t>(e.report.stepPrototypes));
   ASSERT_EQ(f.components.size(), parts["parts"].size()) << "one instance per part";
   std::set<std::string> seen;
@@ -279,7 +285,8 @@ void checkAssembly(const Exported& e) {
     ASSERT_TRUE(partById.count(comp.name)) << "named as in parts.json";
     EXPECT_TRUE(seen.insert(comp.name).second);
     const json& part = *partById[comp.name];
-    const bool mirror = comp.product.size() > 7 && comp.product.substr(comp.product.size() - 7) == "-mirror";
+    const bool mirror =
+        comp.product.size() > 7 && comp.product.substr(comp.product.size() - 7) == "-mirror";
     const std::string cls = mirror ? comp.product.substr(0, comp.product.size() - 7) : comp.product;
     EXPECT_EQ(part["class"], cls);
     EXPECT_NEAR(comp.R.determinant(), 1.0, 1e-9) << "a proper rigid motion";
@@ -330,14 +337,16 @@ TEST(ExportFabrication, ViewIsColouredByClass) {
   for (const auto& c : e.model.classes) {
     if (c.kind != fabrication::PartKind::kPanel) continue;
     bool transition = true;
-    for (const auto& m : c.members) transition = transition && e.model.panels[e.model.parts[m.part].element].transition;
+    for (const auto& m : c.members)
+      transition = transition && e.model.panels[e.model.parts[m.part].element].transition;
     const auto col = colour.at(c.id);
     if (transition) {
       EXPECT_EQ(col, (std::array<double, 3>{1, 1, 1})) << c.id << " transition panels are white";
       ++white;
     } else {
       EXPECT_NE(col, (std::array<double, 3>{1, 1, 1})) << c.id;
-      EXPECT_TRUE(rowColours.insert(col).second) << c.id << " shares its colour with another row class";
+      EXPECT_TRUE(rowColours.insert(col).second)
+          << c.id << " shares its colour with another row class";
     }
   }
   EXPECT_GT(white, 0);
@@ -384,11 +393,12 @@ TEST(ExportFabrication, SchedulesAddUp) {
   std::string header;
   std::getline(lines, header);
   EXPECT_EQ(header.rfind("kind,class,count,", 0), 0u);
-  EXPECT_NE(header.find(",total_area_m2,total_length_m,material,quantity,quantity_unit"), std::string::npos);
+  EXPECT_NE(header.find(",total_area_m2,total_length_m,material,quantity,quantity_unit"),
+            std::string::npos);
   EXPECT_EQ(testing::lineCount(csv), static_cast<int>(m.classes.size()) + 1);
   const std::string md = testing::readText(e.file("schedule.md"));
-  for (const char* s : {"| panels | ", "| nodes | ", "| beams | ", "total panel area", "total beam length",
-                        "sheets used", "sheet yield"})
+  for (const char* s : {"| panels | ", "| nodes | ", "| beams | ", "total panel area",
+                        "total beam length", "sheets used", "sheet yield"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
 }
 
@@ -407,7 +417,8 @@ TEST(ExportFabrication, PanelsLargerThanTheSheetAreListed) {
   for (const auto& id : unplaced) {
     EXPECT_NE(md.find(id), std::string::npos) << id << " listed in schedule.md";
     for (int i = 1; i <= e.report.totals.sheets; ++i)
-      EXPECT_EQ(testing::readText(e.file("sheets/panels_" + std::to_string(i) + ".dxf")).find("\n" + id + "\n"),
+      EXPECT_EQ(testing::readText(e.file("sheets/panels_" + std::to_string(i) + ".dxf"))
+                    .find("\n" + id + "\n"),
                 std::string::npos);
   }
 }
@@ -437,7 +448,8 @@ TEST(ExportFabrication, FabricateAndExportARunDirectory) {
   spec.nU = 5;
   spec.nV = 3;
   std::vector<fabrication::RunPatch> patches{testing::specPatch(spec)};
-  ASSERT_TRUE(fabrication::writeRunDirectory(run.path().string(), fabrication::tessellatePatches(patches), patches));
+  ASSERT_TRUE(fabrication::writeRunDirectory(run.path().string(),
+                                             fabrication::tessellatePatches(patches), patches));
   const std::string fab = run.file("fab");
   auto r = fabricateAndExport(run.path().string(), fab, testing::specOptions(spec));
   ASSERT_TRUE(r) << r.status().message();

@@ -26,12 +26,12 @@ inline MatX3 symmetricProfile() {
 }
 
 struct ModelSpec {
-  bool symmetric = false;         ///< symmetricProfile() instead of exporterProfile()
+  bool symmetric = false;  ///< symmetricProfile() instead of exporterProfile()
   bool allowMirror = false;
   int nU = 8;
   int nV = 4;
-  double angle = 0.7;              ///< radians swept by the patch
-  bool transitionColumn = false;   ///< the last column of faces in a `transition` group
+  double angle = 0.7;             ///< radians swept by the patch
+  bool transitionColumn = false;  ///< the last column of faces in a `transition` group
   fabrication::FrameType frame = fabrication::FrameType::kNone;
   double depthMm = 400.0;
   fabrication::PanelType panels = fabrication::PanelType::kRotational;
@@ -46,7 +46,8 @@ inline fabrication::RunPatch specPatch(const ModelSpec& spec) {
   rp.nU = spec.nU;
   rp.nV = spec.nV;
   MatX3 ctrl = spec.symmetric ? symmetricProfile() : exporterProfile();
-  for (int i = 0; i < ctrl.rows(); ++i) ctrl.row(i) = motion.apply(ctrl.row(i).transpose()).transpose();
+  for (int i = 0; i < ctrl.rows(); ++i)
+    ctrl.row(i) = motion.apply(ctrl.row(i).transpose()).transpose();
   rp.patch.profile = CubicBSpline(ctrl);
   rp.patch.axisPoint = motion.apply(Vec3::Zero());
   rp.patch.axisDir = motion.R * Vec3::UnitZ();

@@ -65,8 +65,8 @@ inline double polygonDistance(const std::vector<Vec2>& P, const std::vector<Vec2
   double d = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < P.size(); ++i)
     for (size_t j = 0; j < Q.size(); ++j)
-      d = std::min(d, segmentSegmentDistance(P[i], P[(i + 1) % P.size()], Q[j],
-                                             Q[(j + 1) % Q.size()]));
+      d = std::min(
+          d, segmentSegmentDistance(P[i], P[(i + 1) % P.size()], Q[j], Q[(j + 1) % Q.size()]));
   return d;
 }
 

@@ -45,7 +45,11 @@ TEST(FlatPattern, PlanarRectangleIsItsOutline) {
     EXPECT_LT(fp.maxLengthErrorMm, tol);
     EXPECT_NEAR(fp.labelPoint.x(), w / 2, 0.1 * w);
     EXPECT_NEAR(fp.labelRoom, h / 2, 0.1 * h);
-    FlatPattern inset = flatPattern(f, [] { FlatPatternOptions o; o.insetMm = 5.0; return o; }());
+    FlatPattern inset = flatPattern(f, [] {
+      FlatPatternOptions o;
+      o.insetMm = 5.0;
+      return o;
+    }());
     EXPECT_NEAR(inset.area, (w - 10.0) * (h - 10.0), tol * (w + h));
   }
 }
@@ -53,10 +57,12 @@ TEST(FlatPattern, PlanarRectangleIsItsOutline) {
 TEST(FlatPattern, PlanarAnnulusSectorKeepsItsArcs) {
   // A ring sector in a plane: a rotational panel whose profile is a radial line.
   const double r0 = 2000.0, r1 = 2600.0, a = 0.3;
-  auto f = moved([&](double s, double t) -> Vec3 {
-    const double r = r0 + (r1 - r0) * t, th = a * s;
-    return Vec3(r * std::cos(th), r * std::sin(th), 0.0);
-  }, 4);
+  auto f = moved(
+      [&](double s, double t) -> Vec3 {
+        const double r = r0 + (r1 - r0) * t, th = a * s;
+        return Vec3(r * std::cos(th), r * std::sin(th), 0.0);
+      },
+      4);
   FlatPatternOptions o;
   o.samples = 16;
   FlatPattern fp = flatPattern(f, o);
@@ -72,9 +78,11 @@ TEST(FlatPattern, CylinderPieceDevelopsWithoutError) {
   for (double R : {800.0, 3000.0}) {
     SCOPED_TRACE("radius " + std::to_string(R));
     const double a = 0.8, h = 900.0;
-    auto f = moved([&](double s, double t) -> Vec3 {
-      return Vec3(R * std::cos(a * s), R * std::sin(a * s), h * t);
-    }, 5);
+    auto f = moved(
+        [&](double s, double t) -> Vec3 {
+          return Vec3(R * std::cos(a * s), R * std::sin(a * s), h * t);
+        },
+        5);
     FlatPattern fp = flatPattern(f);
     EXPECT_TRUE(fp.developed);
     expectPose(fp, 1e-6 * R);
@@ -91,10 +99,12 @@ TEST(FlatPattern, SpherePieceReportsAnErrorThatShrinksWithSize) {
   double previous = std::numeric_limits<double>::infinity();
   for (double a : {0.4, 0.2, 0.1}) {
     SCOPED_TRACE("angle " + std::to_string(a));
-    auto f = moved([&](double s, double t) -> Vec3 {
-      const double th = a * (s - 0.5), ph = a * (t - 0.5);
-      return R * Vec3(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
-    }, 6);
+    auto f = moved(
+        [&](double s, double t) -> Vec3 {
+          const double th = a * (s - 0.5), ph = a * (t - 0.5);
+          return R * Vec3(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+        },
+        6);
     FlatPattern fp = flatPattern(f);
     EXPECT_TRUE(fp.developed);
     expectPose(fp, 1e-6 * R);
@@ -118,7 +128,8 @@ TEST(FlatPattern, SpherePieceReportsAnErrorThatShrinksWithSize) {
 TEST(FlatPattern, PolygonPanelIsProjected) {
   const double r = 600.0;
   std::vector<Vec3> hex;
-  for (int k = 0; k < 6; ++k) hex.emplace_back(r * std::cos(k * kPi / 3), r * std::sin(k * kPi / 3), 0);
+  for (int k = 0; k < 6; ++k)
+    hex.emplace_back(r * std::cos(k * kPi / 3), r * std::sin(k * kPi / 3), 0);
   const examples::RigidMotion m = examples::randomRigidMotion(8, 3000.0);
   for (Vec3& p : hex) p = m.apply(p);
   FlatPattern fp = flatPatternPolygon(hex);

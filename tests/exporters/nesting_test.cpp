@@ -26,7 +26,9 @@ std::vector<NestShape> randomShapes(unsigned seed, int classes, int maxCount) {
     if (c % 5 == 4) {  // an L: not convex
       s.outline = {{0, 0}, {w, 0}, {w, 0.4 * h}, {0.4 * w, 0.4 * h}, {0.4 * w, h}, {0, h}};
     } else {
-      s.outline = {{0, 0}, {w + jitter(rng), jitter(rng)}, {w + jitter(rng), h + jitter(rng)},
+      s.outline = {{0, 0},
+                   {w + jitter(rng), jitter(rng)},
+                   {w + jitter(rng), h + jitter(rng)},
                    {jitter(rng), h}};
     }
     const int n = count(rng);
@@ -68,7 +70,8 @@ void checkNesting(const std::vector<NestShape>& shapes, const NestingResult& r,
   for (int s = 0; s < r.numSheets; ++s) {
     SCOPED_TRACE("sheet " + std::to_string(s));
     EXPECT_FALSE(bySheet[s].empty()) << "no empty sheets";
-    EXPECT_EQ(testing::expectSeparated(bySheet[s], o.spacing - tol, "sheet " + std::to_string(s)), 0);
+    EXPECT_EQ(testing::expectSeparated(bySheet[s], o.spacing - tol, "sheet " + std::to_string(s)),
+              0);
   }
   EXPECT_GT(r.yield(), 0.0);
   EXPECT_LE(r.yield(), 1.0);

@@ -3,8 +3,6 @@
 // exporter): products, components with their names and locations, colours, shapes.
 
 // OpenMesh before OpenCASCADE: OpenCASCADE's Handle macro breaks OpenMesh's headers.
-#include "geometry/mesh.h"
-
 #include <BRepCheck_Analyzer.hxx>
 #include <BRep_Tool.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
@@ -27,13 +25,14 @@
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <gp_Trsf.hxx>
-
 #include <array>
+#include <gp_Trsf.hxx>
 #include <map>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include "geometry/mesh.h"
 
 namespace rotpatch::testing {
 
@@ -145,6 +144,8 @@ inline std::vector<std::string> surfaceTypes(const TopoDS_Shape& s) {
   return out;
 }
 
-inline bool validShape(const TopoDS_Shape& s) { return !s.IsNull() && BRepCheck_Analyzer(s).IsValid(); }
+inline bool validShape(const TopoDS_Shape& s) {
+  return !s.IsNull() && BRepCheck_Analyzer(s).IsValid();
+}
 
 }  // namespace rotpatch::testing

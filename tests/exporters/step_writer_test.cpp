@@ -4,6 +4,8 @@
 
 #include "exporters/step_writer.h"
 
+#include <gtest/gtest.h>
+
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
 #include <GProp_GProps.hxx>
@@ -12,8 +14,6 @@
 #include <TopExp.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Vertex.hxx>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -93,7 +93,9 @@ StepPrototype beam(BeamSection::Shape shape) {
 double axialLength(const StepPrototype& b) {
   const Vec3 a = b.beamEnds[0];
   const Vec3 x = (b.beamEnds[1] - a).normalized();
-  const auto s = [&](const fabrication::EndCut& c) { return (c.point - a).dot(c.normal) / x.dot(c.normal); };
+  const auto s = [&](const fabrication::EndCut& c) {
+    return (c.point - a).dot(c.normal) / x.dot(c.normal);
+  };
   return s(b.beamCuts[1]) - s(b.beamCuts[0]);
 }
 
@@ -201,7 +203,8 @@ TEST(StepWriter, GridPanelPassesThroughItsGrid) {
   auto f = writeAndRead(dir, "P-3.step", p);
   ASSERT_EQ(f.products.size(), 1u);
   EXPECT_TRUE(testing::validShape(f.products[0].shape));
-  EXPECT_EQ(testing::surfaceTypes(f.products[0].shape), std::vector<std::string>{"Geom_BSplineSurface"});
+  EXPECT_EQ(testing::surfaceTypes(f.products[0].shape),
+            std::vector<std::string>{"Geom_BSplineSurface"});
   TopExp_Explorer ex(f.products[0].shape, TopAbs_FACE);
   Handle(Geom_Surface) s = BRep_Tool::Surface(TopoDS::Face(ex.Current()));
   for (const Vec3& q : p.panel.grid) {
@@ -258,7 +261,8 @@ TEST(StepWriter, NodesAreHubsWithStubs) {
   n.nodePosition = Vec3(10, 20, 30);
   n.nodeNormal = Vec3(0.1, 0, 1).normalized();
   for (int k = 0; k < 4; ++k)
-    n.nodeDirections.push_back(Vec3(std::cos(k * kPi / 2), std::sin(k * kPi / 2), -0.1).normalized());
+    n.nodeDirections.push_back(
+        Vec3(std::cos(k * kPi / 2), std::sin(k * kPi / 2), -0.1).normalized());
   StepOptions o;
   auto f = writeAndRead(dir, "N-1.step", n, o);
   ASSERT_EQ(f.products.size(), 1u);
@@ -345,7 +349,8 @@ TEST(StepWriter, AssemblyPlacesOnePrototypePerClass) {
       continue;
     }
     EXPECT_TRUE(testing::validShape(p.shape));
-    auto it = std::find_if(protos.begin(), protos.end(), [&](const StepPrototype& q) { return q.name == p.name; });
+    auto it = std::find_if(protos.begin(), protos.end(),
+                           [&](const StepPrototype& q) { return q.name == p.name; });
     ASSERT_NE(it, protos.end());
     ASSERT_TRUE(p.hasColour);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.colour[k], it->colour[k], 1e-3);
