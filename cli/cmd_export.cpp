@@ -32,8 +32,7 @@ void registerExport(CLI::App& app) {
       exitCode() = reportFailure(report.status());
       return;
     }
-    for (const auto& p : report->totals.unplacedParts)
-      warn(p + " is larger than a sheet: not nested");
+    warnUnplaced(report.value());
     printExportReport(o->dir, report.value());
   });
 }

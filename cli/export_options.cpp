@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/cli_common.h"
+
 namespace rotpatch::cli {
 
 void addExportFlags(CLI::App* cmd, ExportFlags& f) {
@@ -53,6 +55,16 @@ Result<ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
   o.stepOptions.panelThicknessMm = f.panelThickness;
   ROTPATCH_RETURN_IF_ERROR(validateExportOptions(o));
   return o;
+}
+
+void warnUnplaced(const ExportReport& report) {
+  const auto& u = report.totals.unplacedParts;
+  if (u.empty()) return;
+  std::string ids;
+  for (size_t k = 0; k < u.size() && k < 5; ++k) ids += (k ? ", " : "") + u[k];
+  if (u.size() > 5) ids += ", ...";
+  warn(std::to_string(u.size()) + " panel(s) larger than a sheet, not nested (" + ids +
+       "); listed in schedule.md");
 }
 
 void printExportReport(const std::string& dir, const ExportReport& r) {

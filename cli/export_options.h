@@ -32,6 +32,9 @@ void addExportFlags(CLI::App* cmd, ExportFlags& flags);
 /// error naming the bad flag (kInvalidInput).
 Result<ExportOptions> exportOptionsFromFlags(const ExportFlags& flags);
 
+/// Warns (one line) about the panels larger than a sheet, if any.
+void warnUnplaced(const ExportReport& report);
+
 /// Prints the summary of an export (files, classes, sheets, yield, times) on stdout.
 void printExportReport(const std::string& dir, const ExportReport& report);
 

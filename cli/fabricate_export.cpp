@@ -51,8 +51,7 @@ int runFabricateExport(const std::string& runDir, const FabricateExportFlags& f)
   const std::string fab = (std::filesystem::path(runDir) / "fab").string();
   auto report = fabricateAndExport(runDir, fab, fabricationOptionsFromFlags(f), options.value());
   if (!report) return reportFailure(report.status());
-  for (const auto& p : report->totals.unplacedParts)
-    warn(p + " is larger than a sheet: not nested");
+  warnUnplaced(report.value());
   printExportReport(fab, report.value());
   return kExitOk;
 }
