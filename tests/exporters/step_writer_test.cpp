@@ -367,6 +367,19 @@ TEST(StepWriter, AssemblyPlacesOnePrototypePerClass) {
   const std::string text = testing::readText(path);
   EXPECT_NE(text.find("AUTOMOTIVE_DESIGN"), std::string::npos) << "AP214 by default";
   EXPECT_NE(text.find(".MILLI."), std::string::npos) << "millimetres";
+  // AP242 reads back the same way.
+  StepOptions o242;
+  o242.schema = StepSchema::kAP242;
+  ASSERT_TRUE(writeAssemblyStep(dir.file("a242.step"), "structure", protos, instances, o242));
+  EXPECT_NE(testing::readText(dir.file("a242.step")).find("AP242"), std::string::npos);
+  auto g = testing::readStep(dir.file("a242.step"));
+  ASSERT_TRUE(g.ok);
+  EXPECT_EQ(g.products.size(), protos.size() + 1);
+  ASSERT_EQ(g.components.size(), instances.size());
+  for (size_t k = 0; k < instances.size(); ++k) {
+    EXPECT_EQ(g.components[k].name, instances[k].name);
+    EXPECT_LT((g.components[k].t - instances[k].placement.t).norm(), 1e-9 * 20000.0);
+  }
 }
 
 TEST(StepWriter, SameInputSameBytesAndAp242) {
