@@ -371,7 +371,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       row.patch = first.patch;
       row.row = first.row;
       if (row.closed && row.parts.size() <= 2) row.closed = false;
-      const int unit = static_cast<int>(rs.strips.size() + model.rows.size()) + 1000000;
+      const int unit = static_cast<int>(rs.strips.size() + model.rows.size());  // past the groups
       for (int p : row.parts) unitOf[p] = unit;
       model.rows.push_back(std::move(row));
     };
@@ -408,9 +408,11 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   // The rows' rotations save the classification an alignment per part: from the unit's first
   // shape (lowest part index) to each part of the row.
   {
-    std::unordered_map<int, int> unitRep;
+    int units = 0;
+    for (int i = 0; i < nParts; ++i) units = std::max(units, unitOf[i] + 1);
+    std::vector<int> unitRep(units, -1);
     for (int i = 0; i < nParts; ++i)
-      if (unitOf[i] >= 0) unitRep.emplace(unitOf[i], i);
+      if (unitOf[i] >= 0 && unitRep[unitOf[i]] < 0) unitRep[unitOf[i]] = i;
     for (auto& row : model.rows) {
       if (!row.hasRotation) continue;
       int rep = unitRep[unitOf[row.parts.front()]];
