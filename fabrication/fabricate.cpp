@@ -266,10 +266,22 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   const int nP = static_cast<int>(model.panels.size());
   const int nN = static_cast<int>(model.nodes.size());
   const int nM = static_cast<int>(model.members.size());
-  std::vector<ShapeInput> shapes;
+  // Shapes per kind (the classification's input), and each part's place among them.
+  std::array<std::vector<ShapeInput>, 4> kindShapesOf;
+  std::array<std::vector<int>, 4> kindIdx;
+  std::vector<int> localIndex;
+  localIndex.reserve(nP + nN + nM);
+  auto addShape = [&](PartKind kind, ShapeInput&& s) {
+    const int q = static_cast<int>(kind);
+    localIndex.push_back(static_cast<int>(kindShapesOf[q].size()));
+    kindIdx[q].push_back(static_cast<int>(localIndex.size()) - 1);
+    kindShapesOf[q].push_back(std::move(s));
+  };
+  kindShapesOf[0].reserve(nP);
+  kindShapesOf[1].reserve(nN);
+  kindShapesOf[2].reserve(nM);
   std::vector<PartKey> keys;
   model.parts.reserve(nP + nN + nM);
-  shapes.reserve(nP + nN + nM);
   for (int f = 0; f < nP; ++f) {
     Part p;
     p.kind = PartKind::kPanel;
@@ -280,7 +292,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     s.ordering = OrderingKind::kCycle;
     s.cycleLength = static_cast<int>(model.panels[f].surface.corners.size());
     model.parts.push_back(std::move(p));
-    shapes.push_back(std::move(s));
+    addShape(PartKind::kPanel, std::move(s));
     keys.push_back({PartKey::kPanel, f, -1});
   }
   for (int n = 0; n < nN; ++n) {
@@ -294,7 +306,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     s.fixedCount = sp.nodeFixed[n];
     s.groupSize = sp.nodeGroup[n];
     model.parts.push_back(std::move(p));
-    shapes.push_back(std::move(s));
+    addShape(PartKind::kNode, std::move(s));
     keys.push_back(sp.nodeKeys[n]);
   }
   for (int m = 0; m < nM; ++m) {
@@ -305,11 +317,15 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     ShapeInput s;
     s.points = memberPoints(model.members[m]);
     s.ordering = OrderingKind::kEnds;
+    const PartKind kind = p.kind;
     model.parts.push_back(std::move(p));
-    shapes.push_back(std::move(s));
+    addShape(kind, std::move(s));
     keys.push_back(sp.memberKeys[m]);
   }
   const int nParts = static_cast<int>(model.parts.size());
+  auto shapeOf = [&](int part) -> ShapeInput& {
+    return kindShapesOf[static_cast<int>(model.parts[part].kind)][localIndex[part]];
+  };
   for (int i = 0; i < nParts; ++i) {
     const Labels l = keyLabel(keys[i], rs, input);
     model.parts[i].patch = l.patch;
@@ -387,7 +403,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       model.parts[row.parts[k]].position = static_cast<int>(k);
     }
   }
-  for (int i = 0; i < nParts; ++i) shapes[i].unit = unitOf[i];
+  for (int i = 0; i < nParts; ++i) shapeOf(i).unit = unitOf[i];
 
   // The exact rotation of each row about its patch's axis.
   for (auto& row : model.rows) {
@@ -397,8 +413,8 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
     row.axisPoint = rp->patch.axisPoint * mm;
     row.axisDir = rp->patch.axisDir;
     const double step = rp->patch.sweep() / rp->nU;
-    const ShapeInput& s0 = shapes[row.parts[0]];
-    const ShapeInput& s1 = shapes[row.parts[1]];
+    const ShapeInput& s0 = shapeOf(row.parts[0]);
+    const ShapeInput& s1 = shapeOf(row.parts[1]);
     row.stepAngle = step;
     const double plus = residualOverOrderings(s0, s1, row.rotation(1));
     row.stepAngle = -step;
@@ -426,9 +442,9 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
       for (size_t k = 0; k < row.parts.size(); ++k) {
         const int part = row.parts[k];
         if (part == rep) continue;
-        ShapeInput& s = shapes[part];
+        ShapeInput& s = shapeOf(part);
         s.unitPlacement = row.rotation(static_cast<int>(k) - k0);
-        const double r = residualOverOrderings(shapes[rep], s, s.unitPlacement, &s.unitPerm);
+        const double r = residualOverOrderings(shapeOf(rep), s, s.unitPlacement, &s.unitPerm);
         s.hasUnitPlacement = true;  // checked (tolerance-independently) by the classification
         worst = std::max(worst, r);
       }
@@ -444,14 +460,9 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   // The kinds are independent: classified concurrently, assembled in order (deterministic).
   const std::array<PartKind, 4> kinds{PartKind::kPanel, PartKind::kNode, PartKind::kBeam,
                                       PartKind::kWeb};
-  std::array<std::vector<int>, 4> kindIdx;
-  std::array<std::vector<ShapeInput>, 4> kindShapesOf;
   std::array<std::future<Classification>, 4> kindResult;
-  for (int i = 0; i < nParts; ++i) kindIdx[static_cast<int>(model.parts[i].kind)].push_back(i);
   for (int q = 0; q < 4; ++q) {
     if (kindIdx[q].empty()) continue;
-    kindShapesOf[q].reserve(kindIdx[q].size());
-    for (int i : kindIdx[q]) kindShapesOf[q].push_back(std::move(shapes[i]));
     kindResult[q] =
         std::async(std::launch::async, [&, q] { return classifyShapes(kindShapesOf[q], co); });
   }
