@@ -4,6 +4,7 @@ add_executable(rotpatch
   cli_common.cpp
   cmd_example.cpp
   cmd_fabricate.cpp
+  cmd_fit.cpp
   cmd_info.cpp
   cmd_verify.cpp
 )
