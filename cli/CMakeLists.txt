@@ -5,6 +5,7 @@ add_executable(rotpatch
   cmd_example.cpp
   cmd_export.cpp
   cmd_fabricate.cpp
+  cmd_fit.cpp
   cmd_info.cpp
   cmd_verify.cpp
   export_options.cpp

@@ -13,11 +13,17 @@ target_compile_definitions(rotpatch_test_support INTERFACE
 target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_executable(geometry_tests
+  geometry/axis_fit_test.cpp
   geometry/bspline_test.cpp
+  geometry/closest_point_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/patch_fit_test.cpp
+  geometry/profile_fit_test.cpp
+  geometry/quad_region_test.cpp
+  geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
   rotpatch_test_support)
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
@@ -57,6 +63,7 @@ gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 add_executable(cli_tests
   cli/cmd_export_test.cpp
   cli/fabricate_cli_test.cpp
+  cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
