@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "examples/generators/c1_sweep.h"
@@ -38,6 +40,16 @@ long long directoryBytes(const fs::path& p) {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+/// Resident memory now and at its peak (MB).
+void memoryMb(double& rss, double& peak) {
+  rss = peak = 0;
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) rss = std::atof(line.c_str() + 6) / 1024.0;
+    if (line.rfind("VmHWM:", 0) == 0) peak = std::atof(line.c_str() + 6) / 1024.0;
+  }
 }
 
 double cpuSeconds() {
@@ -135,7 +147,9 @@ int main(int argc, char** argv) {
     viewT.push_back(report->viewSeconds);
     schedT.push_back(report->scheduleSeconds);
     last = report.value();
-    std::printf("  run %d: %.2f s wall, %.2f s CPU\n", r + 1, dt, dc);
+    double rss, peak;
+    memoryMb(rss, peak);
+    std::printf("  run %d: %.2f s wall, %.2f s CPU; memory %.0f MB, peak %.0f MB\n", r + 1, dt, dc, rss, peak);
   }
   std::printf(
       "export (load + STEP + DXF + view + schedules), median of %d: %.2f s wall, %.2f s CPU "

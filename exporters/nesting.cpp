@@ -344,8 +344,12 @@ Result<NestingResult> nestParts(const std::vector<NestShape>& shapes,
     if (std::abs(polygonArea(s.outline)) <= 0.0)
       return Status::invalidInput("nesting: class " + s.classId + " has no area");
   }
-  Nester nester(shapes, options);
-  return nester.run();
+  try {
+    Nester nester(shapes, options);
+    return nester.run();
+  } catch (const std::exception& e) {
+    return Status::internal(std::string("nesting: libnest2d failed: ") + e.what());
+  }
 }
 
 }  // namespace rotpatch
