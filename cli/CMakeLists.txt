@@ -7,6 +7,7 @@ add_executable(rotpatch
   cmd_fabricate.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  cmd_remesh.cpp
   cmd_verify.cpp
   export_options.cpp
   fabricate_export.cpp

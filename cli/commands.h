@@ -14,5 +14,6 @@ void registerInfo(CLI::App& app);
 void registerFabricate(CLI::App& app);
 void registerVerify(CLI::App& app);
 void registerExport(CLI::App& app);
+void registerRemesh(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   registerFabricate(app);
   registerVerify(app);
   registerExport(app);
+  registerRemesh(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

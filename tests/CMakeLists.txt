@@ -65,6 +65,7 @@ add_executable(cli_tests
   cli/fabricate_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
+  cli/remesh_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
   nlohmann_json::nlohmann_json rotpatch_test_support)
