@@ -1,4 +1,7 @@
 # Benchmarks (make bench); never part of the tests.
+add_executable(bench_fabrication bench_fabrication.cpp)
+target_link_libraries(bench_fabrication PRIVATE rotpatch::fabrication rotpatch::examples)
+rotpatch_warnings(bench_fabrication)
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE rotpatch::geometry rotpatch::examples)
 rotpatch_warnings(bench_fit)
@@ -12,3 +15,7 @@ target_link_libraries(bench_segment PRIVATE rotpatch::geometry rotpatch::example
 get_filename_component(ROTPATCH_BENCH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 target_compile_definitions(bench_segment PRIVATE ROTPATCH_SHARED_DIR="${ROTPATCH_BENCH_SHARED_DIR}")
 rotpatch_warnings(bench_segment)
+
+add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE rotpatch::exporters rotpatch::fabrication rotpatch::examples)
+rotpatch_warnings(bench_export)

@@ -3,11 +3,18 @@ add_executable(rotpatch
   main.cpp
   cli_common.cpp
   cmd_example.cpp
+  cmd_export.cpp
+  cmd_fabricate.cpp
   cmd_fit.cpp
   cmd_info.cpp
   cmd_run.cpp
   cmd_segment.cpp
+  cmd_remesh.cpp
+  cmd_verify.cpp
+  export_options.cpp
+  fabricate_export.cpp
 )
-target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::exporters
+  rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch)

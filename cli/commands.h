@@ -13,5 +13,9 @@ void registerFit(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerRun(CLI::App& app);
 void registerSegment(CLI::App& app);
+void registerFabricate(CLI::App& app);
+void registerVerify(CLI::App& app);
+void registerExport(CLI::App& app);
+void registerRemesh(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
   registerInfo(app);
   registerRun(app);
   registerSegment(app);
+  registerFabricate(app);
+  registerVerify(app);
+  registerExport(app);
+  registerRemesh(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
