@@ -9,6 +9,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/fabricate_export.h"
 #include "geometry/atomic_file.h"
 #include "geometry/input_surface.h"
 #include "geometry/layout_io.h"
@@ -33,6 +34,7 @@ struct RunOpts {
   int threads = 0;
   unsigned seed = 1;
   bool largestComponent = false;
+  FabricateExportFlags fab;  // --fabricate: DIR/fab/ after the run (issue 6)
 };
 
 // Writes every output file into a fresh directory beside DIR, then moves them into DIR, so that
@@ -73,6 +75,10 @@ Status writeOutputs(const RunOpts& o, const InputSurface& in, const PipelineResu
 }
 
 int runCommand(const RunOpts& o) {
+  if (o.fab.fabricate) {  // bad export options fail before anything is written
+    auto eo = exportOptionsFromFlags(o.fab.exportFlags);
+    if (!eo) return reportFailure(eo.status());
+  }
   const auto t0 = std::chrono::steady_clock::now();
   SurfaceCheckOptions check;
   check.largestComponent = o.largestComponent;
@@ -127,6 +133,7 @@ int runCommand(const RunOpts& o) {
       << "layout.json, layout.obj, field.obj, report.json}";
     std::cerr << s.str() << std::endl;
   }
+  if (o.fab.fabricate) return runFabricateExport(o.out, o.fab);
   return kExitOk;
 }
 
@@ -174,6 +181,7 @@ void registerRun(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the segmentation's sampling");
   cmd->add_flag("--largest-component", o->largestComponent,
                 "Keep the largest connected component instead of rejecting several");
+  addFabricateExportFlags(cmd, o->fab);
   cmd->callback([o] { exitCode() = runCommand(*o); });
 }
 

@@ -6,8 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "examples/generators/c1_sweep.h"
 #include "examples/generators/sampling.h"
@@ -196,6 +198,48 @@ TEST(RunCommand, SymmetryGivesAMirrorSymmetricMesh) {
   nlohmann::json rep = readJson(dir.file("out/report.json"));
   EXPECT_EQ(rep["n_p"].get<int>() % 2, 0);
   EXPECT_EQ(testing::expectSeamless(q, 1e-6 * diag), 1);
+}
+
+// Issue 6, deliverable 5: `run --fabricate` fabricates the run directory and exports into
+// DIR/fab/; one panel per face of quadmesh.obj, counted in parts.json and in schedule.csv.
+TEST(RunCommand, FabricateWritesTheFabricationFilesOfTheRun) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 1000);
+  CommandResult r = run(mesh, dir.file("out"), "--edge-length 1.0 --fabricate --units m");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f : {"out/quadmesh.obj", "out/report.json", "out/fab/assembly.step", "out/fab/schedule.csv",
+                        "out/fab/parts.json", "out/fab/sheets/panels_1.dxf"}) {
+    SCOPED_TRACE(f);
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir.file(f)));
+    EXPECT_GT(std::filesystem::file_size(dir.file(f)), 0u);
+  }
+  const PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));
+  const int faces = static_cast<int>(q.faces.size());
+  ASSERT_GT(faces, 0);
+  nlohmann::json parts = readJson(dir.file("out/fab/parts.json"));
+  EXPECT_EQ(parts["totals"]["panel"].get<int>(), faces);
+  std::istringstream csv(testing::readText(dir.file("out/fab/schedule.csv")));
+  std::string line;
+  std::getline(csv, line);  // header
+  int panels = 0;
+  while (std::getline(csv, line)) {
+    std::istringstream ls(line);
+    std::string kind, cls, count;
+    std::getline(ls, kind, ',');
+    std::getline(ls, cls, ',');
+    std::getline(ls, count, ',');
+    if (kind == "panel") panels += std::stoi(count);
+  }
+  EXPECT_EQ(panels, faces);
+}
+
+TEST(RunCommand, FabricateWithBadExportOptionsWritesNothing) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 1000);
+  CommandResult r = run(mesh, dir.file("out"), "--fabricate --sheet 3000");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out/quadmesh.obj")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out/fab")));
 }
 
 TEST(RunCommand, BadInputWritesNothing) {
