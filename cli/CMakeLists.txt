@@ -2,10 +2,11 @@
 add_executable(rotpatch
   main.cpp
   cli_common.cpp
+  progress_reporter.cpp
   cmd_example.cpp
   cmd_fit.cpp
   cmd_info.cpp
 )
-target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::examples CLI11::CLI11
+target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::cad_input rotpatch::exporters rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch)

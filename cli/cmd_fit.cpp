@@ -8,7 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "geometry/input_surface.h"
+#include "geometry/cad/load_surface.h"
 #include "geometry/patch_fit.h"
 #include "geometry/profile_fit.h"
 #include "geometry/quad_region.h"
@@ -56,7 +56,7 @@ void registerFit(CLI::App& app) {
       "and delta_b (mean squared distance of a 6 x 6 grid of patch samples to the surface) with "
       "the patch. delta values are in normalised units (longest bounding-box edge 1); the axis "
       "and the patch are in the input's units. Writes no files.");
-  cmd->add_option("mesh", opts->mesh, "Input surface (OBJ, PLY, OFF or STL)")->required();
+  cmd->add_option("mesh", opts->mesh, "Input surface: a mesh (OBJ, PLY, OFF, STL) or a CAD surface (STEP, IGES)")->required();
   cmd->add_option("--corners", opts->corners,
                   "The patch corners as four 0-based vertex indices of the input file, "
                   "comma-separated (a,b,c,d), in order along the boundary (either direction). "
@@ -78,7 +78,7 @@ void registerFit(CLI::App& app) {
     }
     SurfaceCheckOptions check;
     check.largestComponent = opts->largest;
-    auto in = loadInputSurface(file, check);
+    auto in = loadSurface(file, check);
     if (!in) {
       exitCode() = reportFailure(in.status());
       return;

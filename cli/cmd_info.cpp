@@ -5,7 +5,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "geometry/input_surface.h"
+#include "geometry/cad/load_surface.h"
 
 namespace rotpatch::cli {
 
@@ -17,15 +17,15 @@ void registerInfo(CLI::App& app) {
   };
   auto opts = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand(
-      "info", "Read and validate a surface (OBJ, PLY, OFF, STL) and print its size and repairs");
-  cmd->add_option("mesh", opts->mesh, "Input surface")->required();
+      "info", "Read and validate a surface (OBJ, PLY, OFF, STL, or STEP/IGES meshed to the target density) and print its size and repairs");
+  cmd->add_option("mesh", opts->mesh, "Input surface: a mesh (OBJ, PLY, OFF, STL) or a CAD surface (STEP, IGES)")->required();
   cmd->add_flag("--largest-component", opts->largest,
                 "Keep the largest connected component instead of rejecting several");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([opts] {
     SurfaceCheckOptions check;
     check.largestComponent = opts->largest;
-    auto in = loadInputSurface(opts->mesh, check);
+    auto in = loadSurface(opts->mesh, check);
     if (!in) {
       exitCode() = reportFailure(in.status());
       return;

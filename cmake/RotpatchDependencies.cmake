@@ -20,3 +20,7 @@ target_link_libraries(rotpatch_occt INTERFACE TKernel TKMath TKG2d TKG3d TKGeomB
   TKLCAF TKCAF TKXCAF TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKXDESTEP
   TKIGES TKXDEIGES)
 add_library(rotpatch::occt ALIAS rotpatch_occt)
+
+# cairo draws the pictures (PNG and SVG) of exporters/picture.cpp.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -21,3 +21,4 @@ target_link_libraries(rotpatch_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE CGAL::CGAL Ceres::ceres TBB::tbb)
 rotpatch_warnings(rotpatch_geometry)
+add_subdirectory(cad)

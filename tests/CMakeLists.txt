@@ -14,6 +14,7 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 
 add_executable(geometry_tests
   geometry/axis_fit_test.cpp
+  geometry/cad/cad_input_test.cpp
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
   geometry/mesh_io_test.cpp
@@ -23,17 +24,18 @@ add_executable(geometry_tests
   geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
-  rotpatch_test_support)
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::cad_input
+  rotpatch::examples rotpatch::occt Threads::Threads rotpatch_test_support)
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/cad_input_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
-  nlohmann_json::nlohmann_json)
+  rotpatch::occt nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

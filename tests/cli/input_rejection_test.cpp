@@ -36,6 +36,9 @@ std::vector<BadFile> badFiles() {
        "2 connected components"},
       {"notoff.off", "HELLO\n", "not an OFF file"},
       {"notply.ply", "plx\n", "not a PLY file"},
+      {"junk.step", "ISO-10303-21;\nnot really\n", "not a readable STEP file"},
+      {"junk.igs", "not an IGES file\n", "not a readable IGES file"},
+      {"empty.stp", "", "empty"},
   };
 }
 

@@ -1,0 +1,125 @@
+#include "cli/progress_reporter.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace rotpatch::cli {
+
+namespace {
+
+volatile std::sig_atomic_t gInterrupted = 0;
+
+extern "C" void onInterrupt(int) {
+  if (gInterrupted) {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+    return;
+  }
+  gInterrupted = 1;
+  static const char msg[] =
+      "\nrotpatch: interrupted; stopping after the current step (Ctrl-C again to abort at once)\n";
+  ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)ignored;
+}
+
+std::string seconds(double s) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(s < 10 ? 2 : 1);
+  o << s << " s";
+  return o.str();
+}
+
+}  // namespace
+
+void installInterruptHandler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    struct sigaction sa = {};
+    sa.sa_handler = onInterrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, nullptr);
+  });
+}
+
+bool interruptRequested() { return gInterrupted != 0; }
+
+StderrProgress::StderrProgress(bool quiet) : StderrProgress(quiet, ::isatty(STDERR_FILENO) == 1) {}
+
+StderrProgress::StderrProgress(bool quiet, bool terminal)
+    : quiet_(quiet), terminal_(terminal), start_(Clock::now()) {}
+
+StderrProgress::~StderrProgress() { finish(); }
+
+bool StderrProgress::cancelled() const { return interruptRequested(); }
+
+void StderrProgress::endStage(Clock::time_point now) {
+  if (stage_.empty()) return;
+  const double st = std::chrono::duration<double>(now - stageStart_).count();
+  const double total = std::chrono::duration<double>(now - start_).count();
+  if (terminal_) {
+    std::cerr << "\r\033[K"
+              << "rotpatch: " << stage_ << " done in " << seconds(st) << " (" << seconds(total)
+              << " in all)" << std::endl;
+  } else {
+    std::cerr << "rotpatch: " << stage_ << " done in " << seconds(st) << " (" << seconds(total)
+              << " in all)" << std::endl;
+  }
+  lineOpen_ = false;
+  stage_.clear();
+}
+
+void StderrProgress::report(const std::string& stage, double fraction) {
+  if (quiet_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = Clock::now();
+  fraction = std::min(1.0, std::max(0.0, fraction));
+  if (stage != stage_) {
+    endStage(now);
+    stage_ = stage;
+    stageStart_ = now;
+    lastFraction_ = -1.0;
+    lastDraw_ = Clock::time_point{};
+  }
+  const double st = std::chrono::duration<double>(now - stageStart_).count();
+  if (terminal_) {
+    // Redraw at most ten times a second, and always at 0 and 1.
+    if (fraction < 1.0 && fraction > 0.0 && now - lastDraw_ < std::chrono::milliseconds(100))
+      return;
+    lastDraw_ = now;
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width + 0.5);
+    std::cerr << "\r\033[K"
+              << "rotpatch: " << stage << " [" << std::string(filled, '#')
+              << std::string(width - filled, '.') << "] " << static_cast<int>(fraction * 100)
+              << "% " << seconds(st) << std::flush;
+    lineOpen_ = true;
+    if (fraction >= 1.0) endStage(now);
+  } else {
+    // Plain lines: the start, every further 25%, and the end as the "done" line.
+    if (fraction >= 1.0) {
+      endStage(now);
+      return;
+    }
+    if (lastFraction_ >= 0 && fraction < lastFraction_ + 0.25) return;
+    lastFraction_ = fraction;
+    std::cerr << "rotpatch: " << stage << " " << static_cast<int>(fraction * 100) << "% "
+              << seconds(st) << std::endl;
+  }
+}
+
+void StderrProgress::finish() {
+  if (quiet_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (lineOpen_ && terminal_) std::cerr << std::endl;
+  lineOpen_ = false;
+  stage_.clear();
+}
+
+}  // namespace rotpatch::cli
