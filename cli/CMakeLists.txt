@@ -6,6 +6,7 @@ add_executable(rotpatch
   cmd_example.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  cmd_run.cpp
 )
 target_link_libraries(rotpatch PRIVATE rotpatch::geometry rotpatch::cad_input rotpatch::exporters rotpatch::examples CLI11::CLI11
   nlohmann_json::nlohmann_json)

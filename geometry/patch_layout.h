@@ -25,11 +25,14 @@ struct LayoutPatch {
 };
 
 /// A singularity of the cross-field: the face it lies in and its index in quarter turns
-/// (+1: valence 3, -1: valence 5).
+/// (+1: valence 3, -1: valence 5). The face-based field of cross_field.h has its singularities
+/// at vertices: `vertex` is that vertex of the mesh the field was computed on (-1 if unknown),
+/// `face` one of its faces and `position` the vertex position.
 struct Singularity {
   int face = -1;
   int index = 0;
   Vec3 position = Vec3::Zero();
+  int vertex = -1;  ///< added by segmentation (additive): the singular vertex
 };
 
 /// The layout over the surface, in normalised units.
@@ -41,6 +44,9 @@ struct PatchLayout {
   double epsS = 0.0025;          ///< the threshold the layout was built for
   bool converged = false;        ///< every patch has delta_b <= epsS
   std::string message;           ///< how the construction ended, one line
+  /// Added by segmentation (additive): the cross-field as short segments for viewing, two per
+  /// face of the mesh it was computed on (#S x 6: end points, normalised units).
+  Eigen::Matrix<double, Eigen::Dynamic, 6> fieldLines;
 };
 
 }  // namespace rotpatch

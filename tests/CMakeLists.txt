@@ -13,16 +13,29 @@ target_compile_definitions(rotpatch_test_support INTERFACE
 target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 add_executable(geometry_tests
+  examples/c1_sweep_test.cpp
   geometry/axis_fit_test.cpp
   geometry/cad/cad_input_test.cpp
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
+  geometry/cross_field_test.cpp
+  geometry/face_directions_test.cpp
+  geometry/global_optimization_test.cpp
+  geometry/layout_topology_test.cpp
   geometry/mesh_io_test.cpp
+  geometry/patch_assembly_test.cpp
   geometry/patch_fit_test.cpp
+  geometry/path_tracer_test.cpp
+  geometry/pipeline_test.cpp
+  geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
   geometry/quad_region_test.cpp
+  geometry/quad_subdivision_test.cpp
   geometry/remesh_test.cpp
   geometry/rotational_patch_test.cpp
+  geometry/segmentation_test.cpp
+  geometry/symmetry_test.cpp
+  geometry/tessellation_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::cad_input
   rotpatch::examples rotpatch::occt Threads::Threads rotpatch_test_support)
@@ -33,6 +46,7 @@ add_executable(cli_tests
   cli/cad_input_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
+  cli/run_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::examples rotpatch_test_support
   rotpatch::occt nlohmann_json::nlohmann_json)
