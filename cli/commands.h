@@ -12,5 +12,8 @@ void registerExample(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerInfo(CLI::App& app);
 void registerRun(CLI::App& app);
+void registerFabricate(CLI::App& app);
+void registerVerify(CLI::App& app);
+void registerExport(CLI::App& app);
 
 }  // namespace rotpatch::cli

@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   registerFit(app);
   registerInfo(app);
   registerRun(app);
+  registerFabricate(app);
+  registerVerify(app);
+  registerExport(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
