@@ -16,6 +16,7 @@ endif()
 list(PREPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RotpatchDependencies)
 include(RotpatchWarnings)
+include(RotpatchThreeJs)
 
 option(ROTPATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROTPATCH_BUILD_BENCH "Build the benchmarks in bench/" ON)

@@ -4,6 +4,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "examples/generators/showcase.h"
 #include "examples/generators/surfaces.h"
 #include "geometry/mesh_io.h"
 
@@ -17,19 +18,26 @@ void registerExample(CLI::App& app) {
     unsigned seed = 1;
   };
   auto opts = std::make_shared<Opts>();
+  std::vector<std::string> all = examples::exampleNames();
+  std::string showcase;
+  for (const auto& e : examples::showcaseExamples()) {
+    all.push_back(e.name);
+    showcase += "\n  " + e.name + ": " + e.description;
+  }
   std::string names;
   for (const auto& n : examples::exampleNames()) names += (names.empty() ? "" : ", ") + n;
   auto* cmd = app.add_subcommand(
-      "example", "Write a built-in example surface as OBJ (input units: metres). Names: " + names);
-  cmd->add_option("name", opts->name, "Which example")->required()->check(
-      CLI::IsMember(examples::exampleNames()));
+      "example", "Write a built-in example surface as OBJ (input units: metres). The showcase "
+                 "forms of the user guide:" + showcase + "\nTest surfaces: " + names);
+  cmd->add_option("name", opts->name, "Which example")->required()->check(CLI::IsMember(all));
   cmd->add_option("--out", opts->out, "Output OBJ file")->required();
   cmd->add_option("--triangles", opts->triangles, "About this many triangles")
       ->check(CLI::Range(8, 5000000));
   cmd->add_option("--seed", opts->seed, "Seed of the irregular triangulation");
   cmd->callback([opts] {
     PolygonSoup soup;
-    examples::makeExample(opts->name, opts->triangles, opts->seed, soup);
+    if (!examples::makeShowcase(opts->name, opts->triangles, opts->seed, soup))
+      examples::makeExample(opts->name, opts->triangles, opts->seed, soup);
     Status st = writeObj(opts->out, soup, "rotpatch example " + opts->name);
     if (!st) {
       exitCode() = reportFailure(st);

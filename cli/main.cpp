@@ -23,10 +23,13 @@ int main(int argc, char** argv) {
       "rotpatch"};
   app.require_subcommand(1);
   app.add_flag("-q,--quiet", globalOptions().quiet, "No progress or warnings on stderr");
+  registerConfig(app);
   registerExample(app);
   registerFit(app);
   registerInfo(app);
   registerRun(app);
+  registerReport(app);
+  registerSweep(app);
   registerFabricate(app);
   registerVerify(app);
   registerExport(app);

@@ -102,12 +102,17 @@ void StderrProgress::report(const std::string& stage, double fraction) {
     lineOpen_ = true;
     if (fraction >= 1.0) endStage(now);
   } else {
-    // Plain lines: the start, every further 25%, and the end as the "done" line.
+    // Plain lines: every further 25% and the end as the "done" line.
     if (fraction >= 1.0) {
       endStage(now);
       return;
     }
-    if (lastFraction_ >= 0 && fraction < lastFraction_ + 0.25) return;
+    // The start is silent, so that a command that fails at once prints one line only.
+    if (lastFraction_ < 0) {
+      lastFraction_ = fraction;
+      return;
+    }
+    if (fraction < lastFraction_ + 0.25) return;
     lastFraction_ = fraction;
     std::cerr << "rotpatch: " << stage << " " << static_cast<int>(fraction * 100) << "% "
               << seconds(st) << std::endl;
@@ -117,7 +122,8 @@ void StderrProgress::report(const std::string& stage, double fraction) {
 void StderrProgress::finish() {
   if (quiet_) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (lineOpen_ && terminal_) std::cerr << std::endl;
+  // An unfinished bar is erased (the "done" lines of finished stages stay).
+  if (lineOpen_ && terminal_) std::cerr << "\r\033[K" << std::flush;
   lineOpen_ = false;
   stage_.clear();
 }

@@ -23,7 +23,7 @@ class StderrProgress : public Progress {
 
   void report(const std::string& stage, double fraction) override;
   bool cancelled() const override;
-  /// Ends the current line (a bar is completed with a newline) before other output.
+  /// Erases an unfinished bar before other output (finished stages keep their "done" line).
   void finish();
 
  private:

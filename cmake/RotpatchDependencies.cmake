@@ -24,3 +24,6 @@ add_library(rotpatch::occt ALIAS rotpatch_occt)
 # cairo draws the pictures (PNG and SVG) of exporters/picture.cpp.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# toml11 (header-only) reads TOML configuration files (cli/run_config.cpp).
+find_package(toml11 REQUIRED)

@@ -4,6 +4,7 @@ add_library(rotpatch_examples
   generators/c1_assembly.cpp
   generators/c1_sweep.cpp
   generators/quad_region.cpp
+  generators/showcase.cpp
   generators/sampling.cpp
   generators/surfaces.cpp
 )

@@ -9,16 +9,24 @@ add_library(rotpatch_exporters
   export_fabrication.cpp
   flat_pattern.cpp
   gltf_view.cpp
+  html_report.cpp
   nesting.cpp
   picture.cpp
+  run_pictures.cpp
   schedule.cpp
+  sheet_preview.cpp
+  sweep_report.cpp
   step_assembly.cpp
   step_parts.cpp
   step_writer.cpp
+  ${ROTPATCH_GENERATED_DIR}/three_js.cpp
+  ${ROTPATCH_GENERATED_DIR}/three_license.cpp
 )
 add_library(rotpatch::exporters ALIAS rotpatch_exporters)
 target_include_directories(rotpatch_exporters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotpatch_exporters
   PUBLIC rotpatch::fabrication rotpatch::geometry
   PRIVATE rotpatch::occt Libnest2D::libnest2d nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_compile_definitions(rotpatch_exporters PRIVATE
+  ROTPATCH_THREE_VERSION="${ROTPATCH_THREE_VERSION}")
 rotpatch_warnings(rotpatch_exporters)

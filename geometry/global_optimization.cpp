@@ -625,6 +625,8 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
   };
   const TargetSets sets = makeTargetSets(as);
   for (int it = 0; it < o.outerIterations; ++it) {
+    o.progress.report(static_cast<double>(it) / o.outerIterations);
+    ROTPATCH_RETURN_IF_ERROR(o.progress.check());
     auto targets = closenessTargets(as, sets, o, false);
     Variables V = variablesOf(as);
     if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, sets, o, true));

@@ -8,6 +8,7 @@
 // nu, nv, ns are n_u, n_v, n_s.
 
 #include "geometry/patch_assembly.h"
+#include "geometry/progress.h"
 #include "geometry/status.h"
 
 namespace rotpatch {
@@ -43,6 +44,9 @@ struct GlobalOptimizationOptions {
   /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
   /// E_t stay smooth where the gap closes.
   double gapEpsilon = 1e-5;
+  /// Reports the outer iterations; once cancelled, optimizeAssembly returns Status::interrupted
+  /// after the current solve.
+  ProgressRange progress;
 };
 
 /// The energies of Eq. 7-10 and 12, unweighted (normalised units).

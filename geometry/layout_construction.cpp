@@ -87,6 +87,13 @@ InsertionReport insertPaths(const PathTracer& tracer, const std::vector<LayoutPa
       report.converged = true;
       break;
     }
+    options.progress.report(options.maxPaths > 0 ? std::min(1.0, static_cast<double>(report.inserted) /
+                                                                 options.maxPaths)
+                                                 : 1.0);
+    if (options.progress.cancelled()) {
+      report.capped = true;
+      break;
+    }
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (report.inserted >= options.maxPaths ||
         (options.timeLimitSeconds > 0 && elapsed >= options.timeLimitSeconds)) {

@@ -12,6 +12,7 @@
 #include "geometry/layout_state.h"
 #include "geometry/patch_assessment.h"
 #include "geometry/path_tracer.h"
+#include "geometry/progress.h"
 
 namespace rotpatch {
 
@@ -26,6 +27,9 @@ struct InsertionOptions {
   /// Distance given to graph nodes that no inserted path reaches (other layers without a
   /// singularity to pass through): farther than anything reachable (normalised units).
   double unreachableDistance = 4.0;
+  /// Reports insertions / maxPaths; once cancelled, the insertion stops after the current path
+  /// (the caller then returns Status::interrupted).
+  ProgressRange progress;
 };
 
 /// How the insertion ended.

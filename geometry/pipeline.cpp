@@ -121,7 +121,13 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   for (auto v : input.mesh.vertices()) box.extend(toEigen(input.mesh.point(v)));
   const double diag = box.diagonal().norm();
   double totalOptimization = 0, totalTess = 0, totalPost = 0;
+  Progress* progress = options.progress;
+  const double rounds = options.iterate + 1.0;
   for (int round = 0; round <= options.iterate; ++round) {
+    oo.progress = ProgressRange(progress, "optimisation", round / rounds, (round + 1) / rounds);
+    po.progress = ProgressRange(progress, "post_processing", round / rounds, (round + 1) / rounds);
+    reportProgress(progress, "optimisation", round / rounds);
+    ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "optimisation"));
     sw.lap();
     if (round > 0) retargetToMesh(as, res.mesh, res.grids);
     auto counts0 = computeSideCounts(as, to);
@@ -140,11 +146,14 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
     res.stats.largestGap = largestGap(as) / diag;
     res.snap = snapProfileSeams(as, options.snapTolerance * res.edgeLength);
     totalOptimization += sw.lap();
+    reportProgress(progress, "tessellation", round / rounds);
+    ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "tessellation"));
     counts = computeSideCounts(as, to);
     if (!counts) return counts.status();
     res.counts = std::move(counts.value());
     res.grids = tessellate(as, res.counts);
     totalTess += sw.lap();
+    reportProgress(progress, "post_processing", round / rounds);
     auto qm = postProcess(as, res.counts, res.grids, po);
     if (!qm) return qm.status();
     res.mesh = std::move(qm.value());
@@ -154,6 +163,9 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   addStage(stages, "optimisation", totalOptimization);
   addStage(stages, "tessellation", totalTess);
   addStage(stages, "post_processing", totalPost);
+  reportProgress(progress, "post_processing", 1.0);
+  reportProgress(progress, "statistics", 0.0);
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "statistics"));
   sw.lap();
   RunStatistics& st = res.stats;
   st.np = as.numPatches();
@@ -165,6 +177,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   addStage(stages, "statistics", sw.lap());
+  reportProgress(progress, "statistics", 1.0);
   st.stages = std::move(stages);
   st.tSeconds = 0.0;
   for (const auto& s : st.stages) st.tSeconds += s.second;
@@ -204,10 +217,14 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
     surface = std::move(half.value());
   }
   addStage(stages, "symmetry", sw.lap());
+  reportProgress(options.progress, "remeshing", 0.0);
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "remeshing"));
   ROTPATCH_RETURN_IF_ERROR(remesh(surface, options.remeshing));
   addStage(stages, "remeshing", sw.lap());
+  reportProgress(options.progress, "remeshing", 1.0);
   SegmentOptions so = options.segmentation;
   so.threads = options.threads;
+  so.progress = options.progress;
   auto layout = segment(surface, so);
   if (!layout) return layout.status();
   AssemblySymmetry assemblySymmetry;

@@ -11,6 +11,7 @@
 #include "geometry/input_surface.h"
 #include "geometry/patch_assembly.h"
 #include "geometry/post_process.h"
+#include "geometry/progress.h"
 #include "geometry/remesh.h"
 #include "geometry/run_statistics.h"
 #include "geometry/seam_snapping.h"
@@ -50,6 +51,9 @@ struct PipelineOptions {
   double snapTolerance = 0.05;
   /// TBB threads (0: TBB's default). The result does not depend on it.
   int threads = 0;
+  /// Progress of each stage (named as in RunStatistics::stages) and cancellation: a cancelled
+  /// run returns Status::interrupted at the next check. Null: none. Not part of the result.
+  Progress* progress = nullptr;
 };
 
 /// Everything a run produces (normalised units).

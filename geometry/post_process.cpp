@@ -283,6 +283,8 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
   }
   std::vector<bool> freeFlags(nv);
   for (int it = 0;; ++it) {
+    options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, options.maxIterations)));
+    ROTPATCH_RETURN_IF_ERROR(options.progress.check());
     for (int v = 0; v < nv; ++v) freeFlags[v] = qm.vertexFree[v] != 0;
     ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(umbrellaNb, freeFlags, qm.vertices));
     qm.iterations = it;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/patch_assembly.h"
+#include "geometry/progress.h"
 #include "geometry/status.h"
 #include "geometry/tessellation.h"
 
@@ -35,6 +36,9 @@ struct PostProcessOptions {
   /// diagonal) is a closed seam: it stays fixed unless it fails the delta_s test, so that
   /// exactly fitting patches (the C1 family, Section 4.2) need no transition region.
   double mergeTolerance = 1e-11;
+  /// Reports the growth rounds; once cancelled, postProcess returns Status::interrupted after
+  /// the current smoothing solve.
+  ProgressRange progress;
 };
 
 /// The seamless quad mesh, in normalised units.

@@ -54,6 +54,8 @@ inline Status checkCancelled(const Progress* progress, const std::string& stage)
 /// under its own loop, the stage sees begin..end. Null-safe like the helpers above.
 class ProgressRange {
  public:
+  /// Reports nothing and is never cancelled.
+  ProgressRange() = default;
   ProgressRange(Progress* progress, std::string stage, double begin, double end)
       : progress_(progress), stage_(std::move(stage)), begin_(begin), end_(end) {}
   void report(double fraction) const {
@@ -63,9 +65,9 @@ class ProgressRange {
   Status check() const { return checkCancelled(progress_, stage_); }
 
  private:
-  Progress* progress_;
+  Progress* progress_ = nullptr;
   std::string stage_;
-  double begin_, end_;
+  double begin_ = 0.0, end_ = 1.0;
 };
 
 }  // namespace rotpatch

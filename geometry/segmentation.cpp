@@ -48,16 +48,26 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   o.assessment.epsS = o.epsS;
   o.assessment.threads = o.threads;
 
+  // Progress of the stage: the share of each step is about its time on the generated surfaces.
+  const std::string kStage = "segmentation";
+  auto step = [&](double fraction) {
+    reportProgress(o.progress, kStage, fraction);
+    return checkCancelled(o.progress, kStage);
+  };
+  ROTPATCH_RETURN_IF_ERROR(step(0.0));
+
   // Section 3.2: directions, weights, field.
   auto t = Clock::now();
   auto directions = computeFaceDirections(mesh, o.directions);
   if (!directions) return directions.status();
   stats.sampledFaces = static_cast<int>(directions->size());
   stats.timeDirections = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.15));
   t = Clock::now();
   auto field = computeCrossField(mesh, toFieldConstraints(*directions), o.field);
   if (!field) return field.status();
   stats.timeField = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.2));
 
   // Section 3.3: candidates.
   t = Clock::now();
@@ -65,6 +75,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   const std::vector<LayoutPath> pool = candidatePool(mesh, tracer, o.candidates, o.seed);
   stats.candidates = static_cast<int>(pool.size());
   stats.timeCandidates = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.3));
 
   // Insertion and removal of redundant paths.
   t = Clock::now();
@@ -73,19 +84,23 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   for (const auto& s : field->singularities) singular[s.vertex] = 1;
   LayoutState state(mesh, corners, o.topology);
   PatchAssessor assessor(mesh, corners, singular, o.assessment);
+  o.insertion.progress = ProgressRange(o.progress, kStage, 0.3, 0.8);
   InsertionReport report = insertPaths(tracer, pool, assessor, state, o.insertion);
+  ROTPATCH_RETURN_IF_ERROR(step(0.8));
   stats.inserted = report.inserted;
   stats.insertionMessage = report.message;
   stats.timeInsertion = since(t);
   t = Clock::now();
   stats.pathsRemoved = removeRedundantPaths(assessor, state);
   stats.timeSimplification = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.85));
 
   // Quad subdivision, then removal of patch sides.
   t = Clock::now();
   SubdivisionReport sub = subdivideNonQuadPatches(state, singular, o.subdivision);
   stats.patchesSubdivided = sub.split;
   stats.timeSubdivision = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.9));
   for (const auto& p : state.topology().patches)
     if (!p.isQuad) {
       stats.fits = assessor.fitsComputed();
@@ -96,6 +111,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   t = Clock::now();
   stats.sidesRemoved = removePatchSides(assessor, state);
   stats.timeSideRemoval = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.93));
 
   // Smoothing and embedding; the final patches.
   t = Clock::now();
@@ -115,6 +131,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.sidesSmoothed = embedded.sidesSmoothed;
   stats.sidesKept = embedded.sidesKept;
   stats.timeEmbedding = since(t);
+  ROTPATCH_RETURN_IF_ERROR(step(0.96));
 
   t = Clock::now();
   PatchLayout layout;
@@ -167,6 +184,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.fits = assessor.fitsComputed() + static_cast<int>(layout.patches.size());
   stats.timeTotal = since(t0);
   if (statsOut) *statsOut = stats;
+  reportProgress(o.progress, kStage, 1.0);
   return layout;
 }
 

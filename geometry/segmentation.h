@@ -15,6 +15,7 @@
 #include "geometry/path_embedding.h"
 #include "geometry/patch_assessment.h"
 #include "geometry/patch_layout.h"
+#include "geometry/progress.h"
 #include "geometry/path_tracer.h"
 #include "geometry/quad_subdivision.h"
 
@@ -35,6 +36,9 @@ struct SegmentOptions {
   QuadSubdivisionOptions subdivision;  ///< Section 3.3 (quad subdivision)
   EmbeddingOptions embedding;        ///< Section 3.3 (smoothing, re-projection, embedding)
   LayoutTopologyOptions topology;    ///< corners of the surface and of the patches
+  /// Progress of the stage "segmentation" and cancellation (checked between the steps and
+  /// after each path insertion; segment then returns Status::interrupted). Null: none.
+  Progress* progress = nullptr;
 };
 
 /// What segment() did and how long each stage took (seconds).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rotpatch needs, skipping those already present.
-# Usage: scripts/install_deps.sh [--with-browser]   (run as root, or with sudo available)
+# Usage: scripts/install_deps.sh   (run as root, or with sudo available)
 set -euo pipefail
 
 packages=(
@@ -11,12 +11,15 @@ packages=(
   libocct-ocaf-dev libocct-data-exchange-dev libocct-visualization-dev
   libceres-dev libgtest-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libnest2d-dev libpolyclipping-dev libnlopt-cxx-dev
-  libcairo2-dev libtinygltf-dev
+  libcairo2-dev libtoml11-dev libtinygltf-dev
   python3 python3-ezdxf
 )
-if [[ "${1:-}" == "--with-browser" ]]; then
-  packages+=(chromium nodejs npm)
-fi
+# The HTML report inlines three.js from the npm registry at build time (needs node and npm) and
+# is tested in headless Chromium. node/npm count as present when the commands exist (they may
+# come from elsewhere than Debian); otherwise Debian's nodejs and npm are installed.
+packages+=(chromium)
+if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

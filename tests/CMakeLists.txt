@@ -61,12 +61,15 @@ add_executable(exporters_tests
   exporters/dxf_writer_test.cpp
   exporters/export_fabrication_test.cpp
   exporters/flat_pattern_test.cpp
+  exporters/html_report_test.cpp
   exporters/nesting_test.cpp
+  exporters/picture_test.cpp
+  exporters/sheet_preview_test.cpp
   exporters/step_writer_test.cpp
 )
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::fabrication
-  rotpatch::examples rotpatch::occt TinyGLTF::TinyGLTF rotpatch_test_support
+  rotpatch::examples rotpatch::occt TinyGLTF::TinyGLTF PkgConfig::CAIRO rotpatch_test_support
   nlohmann_json::nlohmann_json)
 target_compile_definitions(exporters_tests PRIVATE
   ROTPATCH_SYSTEM_PYTHON="${ROTPATCH_SYSTEM_PYTHON}"
@@ -77,9 +80,12 @@ gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 add_executable(cli_tests
   cli/cad_input_cli_test.cpp
   cli/cmd_export_test.cpp
+  cli/config_cli_test.cpp
   cli/fabricate_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
+  cli/interrupt_test.cpp
+  cli/report_sweep_cli_test.cpp
   cli/run_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples

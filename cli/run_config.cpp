@@ -1,0 +1,753 @@
+#include "cli/run_config.h"
+
+#include "cli/export_options.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <toml.hpp>
+
+#include "geometry/atomic_file.h"
+#include "geometry/mesh_io.h"
+
+namespace rotpatch::cli {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+
+// Degrees shown with 12 significant digits, so that 50 * pi / 180 prints as 50 and reads back
+// as the same double.
+double roundedDegrees(double radians) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", radians / kDeg);
+  return std::strtod(buf, nullptr);
+}
+
+std::string rangeText(double lo, double hi, bool loOpen) {
+  std::ostringstream s;
+  if (hi == kInf) {
+    if (lo == 0 && loOpen) return "must be positive";
+    if (lo == 0) return "must be zero or positive";
+    s << "must be " << (loOpen ? "above " : "at least ") << lo;
+  } else {
+    s << "must be " << (loOpen ? "above " : "between ") << lo << (loOpen ? " and at most " : " and ")
+      << hi;
+  }
+  return s.str();
+}
+
+// A real option; `factor` converts the stored value to the value shown (degrees for radians).
+ConfigOption real(std::string key, std::string section, std::string help, double& (*ref)(RunConfig&),
+                  double lo, double hi, bool loOpen, std::string flag = "", bool degrees = false) {
+  ConfigOption o;
+  o.key = std::move(key);
+  o.section = std::move(section);
+  o.help = std::move(help);
+  o.flag = std::move(flag);
+  o.get = [ref, degrees](const RunConfig& c) {
+    const double v = ref(const_cast<RunConfig&>(c));
+    return json(degrees ? roundedDegrees(v) : v);
+  };
+  o.set = [ref, lo, hi, loOpen, degrees](RunConfig& c, const json& j) -> std::string {
+    if (!j.is_number()) return "expected a number";
+    const double v = j.get<double>();
+    if (!std::isfinite(v) || (loOpen ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+      return rangeText(lo, hi, loOpen) + ", got " + j.dump();
+    ref(c) = degrees ? v * kDeg : v;
+    return "";
+  };
+  return o;
+}
+
+template <class Int>
+ConfigOption integer(std::string key, std::string section, std::string help, Int& (*ref)(RunConfig&),
+                     long long lo, long long hi, std::string flag = "") {
+  ConfigOption o;
+  o.key = std::move(key);
+  o.section = std::move(section);
+  o.help = std::move(help);
+  o.flag = std::move(flag);
+  o.get = [ref](const RunConfig& c) { return json(ref(const_cast<RunConfig&>(c))); };
+  o.set = [ref, lo, hi](RunConfig& c, const json& j) -> std::string {
+    if (!j.is_number()) return "expected an integer";
+    const double d = j.get<double>();
+    if (d != std::floor(d)) return "expected an integer, got " + j.dump();
+    if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
+      return "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
+             j.dump();
+    ref(c) = static_cast<Int>(d);
+    return "";
+  };
+  return o;
+}
+
+ConfigOption boolean(std::string key, std::string section, std::string help, bool& (*ref)(RunConfig&),
+                     std::string flag = "") {
+  ConfigOption o;
+  o.key = std::move(key);
+  o.section = std::move(section);
+  o.help = std::move(help);
+  o.flag = std::move(flag);
+  o.isFlag = !o.flag.empty();
+  o.get = [ref](const RunConfig& c) { return json(ref(const_cast<RunConfig&>(c))); };
+  o.set = [ref](RunConfig& c, const json& j) -> std::string {
+    if (!j.is_boolean()) return "expected true or false";
+    ref(c) = j.get<bool>();
+    return "";
+  };
+  return o;
+}
+
+ConfigOption text(std::string key, std::string section, std::string help,
+                  std::string& (*ref)(RunConfig&), std::string flag = "") {
+  ConfigOption o;
+  o.key = std::move(key);
+  o.section = std::move(section);
+  o.help = std::move(help);
+  o.flag = std::move(flag);
+  o.get = [ref](const RunConfig& c) { return json(ref(const_cast<RunConfig&>(c))); };
+  o.set = [ref](RunConfig& c, const json& j) -> std::string {
+    if (!j.is_string()) return "expected a string";
+    ref(c) = j.get<std::string>();
+    return "";
+  };
+  return o;
+}
+
+// An enumeration shown as one of `names` (same order as the values).
+template <class E>
+ConfigOption choice(std::string key, std::string section, std::string help, E& (*ref)(RunConfig&),
+                    std::vector<std::pair<std::string, E>> names, std::string flag = "") {
+  ConfigOption o;
+  o.key = std::move(key);
+  o.section = std::move(section);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n.first;
+  o.help = std::move(help) + " (" + list + ")";
+  o.flag = std::move(flag);
+  o.get = [ref, names](const RunConfig& c) {
+    const E v = ref(const_cast<RunConfig&>(c));
+    for (const auto& n : names)
+      if (n.second == v) return json(n.first);
+    return json(nullptr);
+  };
+  o.set = [ref, names, list](RunConfig& c, const json& j) -> std::string {
+    if (!j.is_string()) return "expected one of " + list;
+    for (const auto& n : names)
+      if (n.first == j.get<std::string>()) {
+        ref(c) = n.second;
+        return "";
+      }
+    return "expected one of " + list + ", got " + j.dump();
+  };
+  return o;
+}
+
+#define REF(T, expr) +[](RunConfig& c) -> T& { return c.expr; }
+
+std::vector<ConfigOption> buildOptions() {
+  std::vector<ConfigOption> v;
+  // ------------------------------------------------------------------------------- input
+  v.push_back(boolean("input.largest_component", "impl.",
+                      "keep the largest connected component instead of rejecting several",
+                      REF(bool, check.largestComponent), "--largest-component"));
+  v.push_back(real("input.duplicate_tolerance", "impl.",
+                   "points closer than this (of the bounding-box diagonal) are merged",
+                   REF(double, check.duplicateTolerance), 0, 1e-2, false));
+  v.push_back(real("input.zero_area_tolerance", "impl.",
+                   "faces with a smaller area (of the squared diagonal) are removed",
+                   REF(double, check.zeroAreaTolerance), 0, 1e-2, false));
+  // --------------------------------------------------------------------------------- cad
+  v.push_back(real("cad.sewing_tolerance", "impl.",
+                   "STEP/IGES faces closer than this (of the diagonal) are sewn together",
+                   REF(double, cad.sewingTolerance), 0, 0.1, true));
+  v.push_back(real("cad.linear_deflection", "impl.",
+                   "chord error of the CAD triangulation (of the diagonal)",
+                   REF(double, cad.linearDeflection), 0, 0.1, true));
+  v.push_back(real("cad.angular_deflection_deg", "impl.",
+                   "angular deflection of the CAD triangulation, degrees",
+                   REF(double, cad.angularDeflection), 0, 90, true, "", true));
+  v.push_back(real("cad.target_edge_length", "impl.",
+                   "edge length of the CAD surface's mesh, the file's units (0: from target_triangles)",
+                   REF(double, cad.remeshing.targetEdgeLength), 0, kInf, false));
+  v.push_back(integer("cad.target_triangles", "impl.",
+                      "about this many triangles in the CAD surface's mesh",
+                      REF(int, cad.remeshing.targetTriangles), 100, 10000000));
+  // ---------------------------------------------------------------------------- remeshing
+  v.push_back(real("remeshing.target_edge_length", "impl.",
+                   "edge length of the remeshed input, normalised units (0: from target_triangles)",
+                   REF(double, pipeline.remeshing.targetEdgeLength), 0, kInf, false));
+  v.push_back(integer("remeshing.target_triangles", "impl.",
+                      "the input is remeshed to about this many triangles (1.2-1.35 times more)",
+                      REF(int, pipeline.remeshing.targetTriangles), 100, 10000000));
+  v.push_back(integer("remeshing.iterations", "impl.", "split-collapse-flip-relax cycles",
+                      REF(int, pipeline.remeshing.iterations), 1, 100));
+  v.push_back(integer("remeshing.relaxation_steps", "impl.",
+                      "tangential relaxation steps per cycle",
+                      REF(int, pipeline.remeshing.relaxationSteps), 0, 100));
+  v.push_back(boolean("remeshing.measure_hausdorff", "impl.",
+                      "measure the Hausdorff distance of the remeshed input",
+                      REF(bool, pipeline.remeshing.measureHausdorff)));
+  // ------------------------------------------------------------------------- segmentation
+  v.push_back(real("segmentation.eps_s", "3.3, 4",
+                   "epsilon_s: bound on delta_b of every patch, normalised units (mean squared distance)",
+                   REF(double, pipeline.segmentation.epsS), 0, 1, true, "--eps-s"));
+  v.push_back(integer("segmentation.seed", "impl.",
+                      "seed of the face sample and of the interior path sources",
+                      REF(unsigned, pipeline.segmentation.seed), 0, 4294967295LL, "--seed"));
+  v.push_back(real("segmentation.directions.delta_g_ratio", "3.2",
+                   "tau_g = ratio * eps_s: delta_g threshold of the local regions",
+                   REF(double, pipeline.segmentation.directions.deltaGRatio), 0, 1, true));
+  v.push_back(integer("segmentation.directions.max_rings", "3.2",
+                      "N, the local region's size in rings, is searched in 1..max_rings",
+                      REF(int, pipeline.segmentation.directions.maxRings), 1, 1000));
+  v.push_back(integer("segmentation.directions.max_fit_faces", "impl.",
+                      "local regions are thinned to this many faces for the fit",
+                      REF(int, pipeline.segmentation.directions.maxFitFaces), 10, 1000000));
+  v.push_back(integer("segmentation.directions.sample_faces", "3.2",
+                      "faces whose direction is fitted (0: every face)",
+                      REF(int, pipeline.segmentation.directions.sampleFaces), 0, 10000000));
+  v.push_back(real("segmentation.directions.axis_penalty", "3.1.1",
+                   "penalty weight of the axis constraints (Eq. 2-3)",
+                   REF(double, pipeline.segmentation.directions.fit.axis.penaltyWeight), 0, kInf, true));
+  v.push_back(integer("segmentation.directions.axis_iterations", "impl.",
+                      "quasi-Newton iterations of the axis fit",
+                      REF(int, pipeline.segmentation.directions.fit.axis.maxIterations), 1, 10000));
+  v.push_back(integer("segmentation.directions.profile_control_points", "3.1.1",
+                      "control points of the profile B-spline of delta_g",
+                      REF(int, pipeline.segmentation.directions.fit.profile.controlPoints), 4, 32));
+  v.push_back(real("segmentation.directions.profile_wd", "3.1.1", "distance weight (Eq. 13)",
+                   REF(double, pipeline.segmentation.directions.fit.profile.wd), 0, kInf, false));
+  v.push_back(real("segmentation.directions.profile_wn", "3.1.1", "normal weight (Eq. 5)",
+                   REF(double, pipeline.segmentation.directions.fit.profile.wn), 0, kInf, false));
+  v.push_back(real("segmentation.directions.profile_ws", "3.1.1", "smoothness weight (Eq. 6)",
+                   REF(double, pipeline.segmentation.directions.fit.profile.ws), 0, kInf, false));
+  v.push_back(integer("segmentation.directions.profile_iterations", "impl.",
+                      "closest-point iterations of the profile fit",
+                      REF(int, pipeline.segmentation.directions.fit.profile.maxIterations), 1, 10000));
+  v.push_back(real("segmentation.directions.profile_tolerance", "impl.",
+                   "relative change that stops the profile fit",
+                   REF(double, pipeline.segmentation.directions.fit.profile.tolerance), 0, 1, true));
+  v.push_back(real("segmentation.field.alignment_weight", "3.2",
+                   "lambda, weight of the direction constraints of the cross field, 1/length^2",
+                   REF(double, pipeline.segmentation.field.alignmentWeight), 0, kInf, true));
+  v.push_back(boolean("segmentation.field.normalize_weights", "impl.",
+                      "constraint weights divided by their 90th percentile and clipped at 1",
+                      REF(bool, pipeline.segmentation.field.normalizeWeights)));
+  v.push_back(boolean("segmentation.field.hard_boundary", "3.2",
+                      "boundary faces fixed to the boundary direction",
+                      REF(bool, pipeline.segmentation.field.hardBoundary)));
+  v.push_back(real("segmentation.field.boundary_weight", "3.2",
+                   "weight of soft boundary constraints (hard_boundary = false)",
+                   REF(double, pipeline.segmentation.field.boundaryWeight), 0, kInf, false));
+  v.push_back(real("segmentation.tracing.max_deviation_deg", "3.3",
+                   "largest deviation of a path step from the field, degrees",
+                   REF(double, pipeline.segmentation.tracing.maxDeviation), 0, 90, true, "", true));
+  v.push_back(real("segmentation.tracing.alpha", "3.3",
+                   "cost factor of the deviation of a path step",
+                   REF(double, pipeline.segmentation.tracing.alpha), 0, kInf, false));
+  v.push_back(integer("segmentation.tracing.max_step_edges", "impl.",
+                      "path steps along chains of up to this many edges",
+                      REF(int, pipeline.segmentation.tracing.maxStepEdges), 1, 8));
+  v.push_back(real("segmentation.tracing.border_angle_deg", "3.3",
+                   "border nodes within this angle of the inward normal start paths, degrees",
+                   REF(double, pipeline.segmentation.tracing.borderAngle), 0, 90, true, "", true));
+  v.push_back(real("segmentation.tracing.corner_angle_deg", "3.3",
+                   "boundary turns above this are corners (no path ends there), degrees",
+                   REF(double, pipeline.segmentation.tracing.cornerAngle), 0, 180, true, "", true));
+  v.push_back(integer("segmentation.candidates.border_stride", "3.3",
+                      "every k-th border node starts a border-to-border path",
+                      REF(int, pipeline.segmentation.candidates.borderStride), 1, 1000));
+  v.push_back(real("segmentation.candidates.interior_spacing", "3.3",
+                   "spacing of the interior path sources, normalised units",
+                   REF(double, pipeline.segmentation.candidates.interiorSpacing), 0, 1, true));
+  v.push_back(integer("segmentation.candidates.min_edges", "impl.", "shorter paths are dropped",
+                      REF(int, pipeline.segmentation.candidates.minEdges), 1, 1000));
+  v.push_back(integer("segmentation.insertion.max_paths", "3.3",
+                      "at most this many path insertions",
+                      REF(int, pipeline.segmentation.insertion.maxPaths), 0, 100000));
+  v.push_back(real("segmentation.insertion.time_limit_seconds", "impl.",
+                   "stop inserting paths after this long (0: no limit)",
+                   REF(double, pipeline.segmentation.insertion.timeLimitSeconds), 0, kInf, false));
+  v.push_back(integer("segmentation.insertion.min_patch_faces", "impl.",
+                      "an insertion may not create a patch with fewer faces",
+                      REF(int, pipeline.segmentation.insertion.minPatchFaces), 1, 100000));
+  v.push_back(real("segmentation.insertion.unreachable_distance", "impl.",
+                   "distance of graph nodes no inserted path reaches, normalised units",
+                   REF(double, pipeline.segmentation.insertion.unreachableDistance), 0, kInf, true));
+  v.push_back(integer("segmentation.assessment.min_faces", "impl.",
+                      "patches with fewer faces are not fitted (they fail)",
+                      REF(int, pipeline.segmentation.assessment.minFaces), 1, 100000));
+  v.push_back(integer("segmentation.assessment.side_smoothing", "impl.",
+                      "Taubin steps along the inner sides before delta_b is measured",
+                      REF(int, pipeline.segmentation.assessment.sideSmoothing), 0, 1000));
+  v.push_back(integer("segmentation.assessment.profile_control_points", "3.1.2, 4",
+                      "control points of the patch profile (delta_b)",
+                      REF(int, pipeline.segmentation.assessment.fit.profileControlPoints), 4, 32));
+  v.push_back(integer("segmentation.assessment.nu", "3.1.2, 4", "samples n_u + 1 along u (delta_b)",
+                      REF(int, pipeline.segmentation.assessment.fit.nu), 1, 100));
+  v.push_back(integer("segmentation.assessment.nv", "3.1.2, 4", "samples n_v + 1 along v (delta_b)",
+                      REF(int, pipeline.segmentation.assessment.fit.nv), 1, 100));
+  v.push_back(real("segmentation.assessment.ws", "3.1.2", "profile smoothness weight (Eq. 7)",
+                   REF(double, pipeline.segmentation.assessment.fit.ws), 0, kInf, false));
+  v.push_back(real("segmentation.assessment.smoothness_decay", "impl.",
+                   "factor on ws after the first solves",
+                   REF(double, pipeline.segmentation.assessment.fit.smoothnessDecay), 0, 1, false));
+  v.push_back(integer("segmentation.assessment.outer_iterations", "impl.",
+                      "closest-point updates of the patch fit",
+                      REF(int, pipeline.segmentation.assessment.fit.outerIterations), 1, 1000));
+  v.push_back(integer("segmentation.assessment.solver_iterations", "impl.",
+                      "Levenberg-Marquardt iterations of each patch-fit solve",
+                      REF(int, pipeline.segmentation.assessment.fit.solverIterations), 1, 1000));
+  v.push_back(integer("segmentation.assessment.min_outer_iterations", "impl.",
+                      "outer iterations before the tolerance may stop the patch fit",
+                      REF(int, pipeline.segmentation.assessment.fit.minOuterIterations), 0, 1000));
+  v.push_back(real("segmentation.assessment.tolerance", "impl.",
+                   "relative change of delta_b that stops the patch fit",
+                   REF(double, pipeline.segmentation.assessment.fit.tolerance), 0, 1, true));
+  v.push_back(boolean("segmentation.assessment.both_orientations", "impl.",
+                      "try both assignments of arcs to sides",
+                      REF(bool, pipeline.segmentation.assessment.fit.bothOrientations)));
+  v.push_back(integer("segmentation.subdivision.rounds", "3.3",
+                      "refinement rounds of the quad subdivision (the paper: five suffice)",
+                      REF(int, pipeline.segmentation.subdivision.rounds), 1, 100));
+  v.push_back(real("segmentation.subdivision.side_margin", "impl.",
+                   "split points stay this fraction of a side from its ends",
+                   REF(double, pipeline.segmentation.subdivision.sideMargin), 0, 0.5, false));
+  v.push_back(boolean("segmentation.subdivision.average_shared_sides", "impl.",
+                      "average the split points of sides shared by two patches",
+                      REF(bool, pipeline.segmentation.subdivision.averageSharedSides)));
+  v.push_back(integer("segmentation.embedding.smoothing_iterations", "3.3",
+                      "Taubin smoothing steps of each side before embedding",
+                      REF(int, pipeline.segmentation.embedding.smoothingIterations), 0, 1000));
+  v.push_back(real("segmentation.embedding.smoothing_step", "3.3", "Taubin lambda",
+                   REF(double, pipeline.segmentation.embedding.smoothingStep), 0, 1, false));
+  v.push_back(real("segmentation.embedding.snap", "impl.",
+                   "crossings this close to an edge end (fraction) use the vertex",
+                   REF(double, pipeline.segmentation.embedding.snap), 0, 0.5, false));
+  v.push_back(real("segmentation.topology.side_direction_edges", "impl.",
+                   "a side's direction is measured this many mean edge lengths along it",
+                   REF(double, pipeline.segmentation.topology.sideDirectionEdges), 0, kInf, true));
+  v.push_back(real("segmentation.topology.boundary_corner_angle_deg", "3.3",
+                   "boundary turns above this are corners of the surface, degrees",
+                   REF(double, pipeline.segmentation.topology.boundaryCornerAngle), 0, 180, true, "",
+                   true));
+  // ------------------------------------------------------------------------- optimisation
+  v.push_back(real("optimization.wc", "3.4, 4", "w_c, weight of closeness E_c (Eq. 7, 11)",
+                   REF(double, pipeline.optimization.wc), 0, kInf, false, "--wc"));
+  v.push_back(real("optimization.wg", "3.4, 4", "w_g, weight of gap closure E_g (Eq. 8)",
+                   REF(double, pipeline.optimization.wg), 0, kInf, false, "--wg"));
+  v.push_back(real("optimization.wn", "3.4, 4", "w_n, weight of surface smoothness E_n (Eq. 9)",
+                   REF(double, pipeline.optimization.wn), 0, kInf, false, "--wn"));
+  v.push_back(real("optimization.wt", "3.4, 4", "w_t, weight of edge smoothness E_t (Eq. 10)",
+                   REF(double, pipeline.optimization.wt), 0, kInf, false, "--wt"));
+  v.push_back(real("optimization.ws", "3.4 (impl.)",
+                   "profile smoothness w_s F_s inside F_patch (Eq. 6-7); the paper gives none",
+                   REF(double, pipeline.optimization.ws), 0, kInf, false));
+  v.push_back(integer("optimization.nu", "3.4, 4", "closeness samples n_u + 1 along u",
+                      REF(int, pipeline.optimization.nu), 1, 100));
+  v.push_back(integer("optimization.nv", "3.4, 4", "closeness samples n_v + 1 along v",
+                      REF(int, pipeline.optimization.nv), 1, 100));
+  v.push_back(integer("optimization.ns", "3.4, 4", "samples n_s + 1 per pair of adjacent sides",
+                      REF(int, pipeline.optimization.ns), 1, 100));
+  v.push_back(boolean("optimization.planar", "4.1",
+                      "E_p (Eq. 12): profiles coplanar with their axes, planar faces",
+                      REF(bool, pipeline.optimization.planar), "--planar"));
+  v.push_back(real("optimization.wp", "4.1", "weight of E_p",
+                   REF(double, pipeline.optimization.wp), 0, kInf, false));
+  v.push_back(integer("optimization.outer_iterations", "impl.",
+                      "closest-point updates, each followed by one solve",
+                      REF(int, pipeline.optimization.outerIterations), 1, 10000));
+  v.push_back(real("optimization.outer_tolerance", "impl.",
+                   "stop when no sample moved more than this (of the diagonal)",
+                   REF(double, pipeline.optimization.outerTolerance), 0, 1, false));
+  v.push_back(integer("optimization.max_solver_iterations", "impl.",
+                      "Levenberg-Marquardt iterations per solve",
+                      REF(int, pipeline.optimization.maxSolverIterations), 1, 10000));
+  v.push_back(real("optimization.gap_epsilon", "impl.",
+                   "gap below which the direction v of Eq. 9-10 fades out, normalised units",
+                   REF(double, pipeline.optimization.gapEpsilon), 0, 1, true));
+  // ---------------------------------------------------------------------- tessellation
+  v.push_back(real("tessellation.edge_length", "3.5, 4.1",
+                   "l*, target edge length in the input's units (0: about target_faces faces)",
+                   REF(double, edgeLength), 0, kInf, false, "--edge-length"));
+  v.push_back(integer("tessellation.target_faces", "impl.",
+                      "with edge_length 0, l* = sqrt(area / target_faces)",
+                      REF(int, pipeline.targetFaces), 1, 100000000));
+  v.push_back(real("tessellation.snap_tolerance", "impl.",
+                   "profile seams with a smaller gap (fraction of l*) are closed exactly",
+                   REF(double, pipeline.snapTolerance), 0, 1, false));
+  // -------------------------------------------------------------------- post-processing
+  v.push_back(real("post_processing.delta_s", "3.6, 4.1",
+                   "delta_s: smoothness threshold, relative to the local edge length",
+                   REF(double, pipeline.post.deltaS), 0, kInf, true, "--delta-s"));
+  v.push_back(integer("post_processing.max_iterations", "3.6",
+                      "largest number of transition-region growth rounds",
+                      REF(int, pipeline.post.maxIterations), 0, 100000));
+  v.push_back(real("post_processing.merge_tolerance", "impl.",
+                   "merged vertices closer than this (of the diagonal) are a closed seam",
+                   REF(double, pipeline.post.mergeTolerance), 0, 1, false));
+  // ---------------------------------------------------------------------------- options
+  v.push_back(boolean("options.preserve_boundary", "4.1",
+                      "keep the boundary: larger closeness weights on it, its vertices fixed",
+                      REF(bool, pipeline.preserveBoundary), "--preserve-boundary"));
+  v.push_back(real("options.boundary_weight", "4.1",
+                   "closeness weight factor on boundary samples with preserve_boundary",
+                   REF(double, pipeline.boundaryWeight), 0, kInf, true));
+  v.push_back(choice("options.symmetry", "4.1",
+                     "global mirror symmetry: none, detected, or about the plane orthogonal to x, y, z",
+                     REF(SymmetryMode, pipeline.symmetry),
+                     {{"none", SymmetryMode::kNone},
+                      {"auto", SymmetryMode::kAuto},
+                      {"x", SymmetryMode::kX},
+                      {"y", SymmetryMode::kY},
+                      {"z", SymmetryMode::kZ}},
+                     "--symmetry"));
+  v.push_back(real("options.symmetry_tolerance", "impl.",
+                   "auto symmetry: RMS error of the reflection below this (of the diagonal)",
+                   REF(double, pipeline.symmetryTolerance), 0, 1, true));
+  v.push_back(integer("options.iterate", "4.1",
+                      "further rounds of the iterative strategy (the smoothed mesh as target)",
+                      REF(int, pipeline.iterate), 0, 100, "--iterate"));
+  v.push_back(integer("options.threads", "impl.",
+                      "threads (0: all); the result does not depend on it",
+                      REF(int, pipeline.threads), 0, 1024, "--threads"));
+  // --------------------------------------------------------------------------- pictures
+  v.push_back(boolean("pictures.enabled", "impl.", "write DIR/pictures/ (PNG and SVG)",
+                      REF(bool, pictures)));
+  v.push_back(integer("pictures.width", "impl.", "picture width, pixels",
+                      REF(int, pictureWidth), 100, 10000));
+  v.push_back(integer("pictures.height", "impl.", "picture height, pixels",
+                      REF(int, pictureHeight), 100, 10000));
+  // ------------------------------------------------------------------------ fabrication
+  v.push_back(boolean("fabrication.enabled", "impl.",
+                      "fabricate the result and export everything into DIR/fab/ (mm)",
+                      REF(bool, fabricate), "--fabricate"));
+  {
+    ConfigOption o = text("fabrication.units", "impl.", "unit of the input coordinates (m, cm, mm)",
+                          REF(std::string, fabrication.units), "--units");
+    auto base = o.set;
+    o.set = [base](RunConfig& c, const json& j) -> std::string {
+      if (!j.is_string() || (j != "m" && j != "cm" && j != "mm"))
+        return "expected m, cm or mm, got " + j.dump();
+      return base(c, j);
+    };
+    v.push_back(o);
+  }
+  v.push_back(real("fabrication.scale", "impl.", "factor applied on top of units (input * unit * scale = mm)",
+                   REF(double, fabrication.scale), 0, kInf, true, "--scale"));
+  v.push_back(real("fabrication.tolerance_mm", "impl.",
+                   "congruence tolerance: largest point distance from the placed prototype, mm",
+                   REF(double, fabrication.toleranceMm), 0, kInf, true, "--tol"));
+  v.push_back(boolean("fabrication.allow_mirror", "impl.", "mirror images may share a class",
+                      REF(bool, fabrication.allowMirror), "--allow-mirror"));
+  v.push_back(choice("fabrication.frame", "impl.", "double-layer space frame",
+                     REF(fabrication::FrameType, fabrication.frame),
+                     {{"none", fabrication::FrameType::kNone},
+                      {"square", fabrication::FrameType::kSquare},
+                      {"diagonal", fabrication::FrameType::kDiagonal}},
+                     "--frame"));
+  v.push_back(real("fabrication.depth_mm", "impl.", "distance between the frame's layers, mm",
+                   REF(double, fabrication.depthMm), 0, kInf, false, "--depth"));
+  v.push_back(boolean("fabrication.diagonals", "impl.", "square frames with diagonal webs",
+                      REF(bool, fabrication.diagonals)));
+  v.push_back(choice("fabrication.panels", "4.1", "panel surfaces (Section 4.1, Paneling)",
+                     REF(fabrication::PanelType, fabrication.panels),
+                     {{"bilinear", fabrication::PanelType::kBilinear},
+                      {"rotational", fabrication::PanelType::kRotational}},
+                     "--panels"));
+  v.push_back(real("fabrication.joint_width_mm", "impl.", "joint width between panels, mm",
+                   REF(double, fabrication.jointWidthMm), 0, kInf, false, "--joint-width"));
+  v.push_back(real("fabrication.node_setback_mm", "impl.",
+                   "distance of a member's end cut from the node centre, mm",
+                   REF(double, fabrication.nodeSetbackMm), 0, kInf, false, "--node-setback"));
+  v.push_back(integer("fabrication.transition_subdivision", "4.1",
+                      "transition panels subdivided n x n for their smoothing (even)",
+                      REF(int, fabrication.transitionSubdivision), 2, 64));
+  // ----------------------------------------------------------------------------- export
+  v.push_back(boolean("export.step", "impl.", "write step/<class>.step and assembly.step",
+                      REF(bool, exportOptions.step)));
+  v.push_back(boolean("export.dxf", "impl.", "write sheets/*.dxf", REF(bool, exportOptions.dxf)));
+  v.push_back(boolean("export.view", "impl.", "write assembly.glb", REF(bool, exportOptions.view)));
+  v.push_back(boolean("export.schedules", "impl.", "write schedule.csv, .json, .md",
+                      REF(bool, exportOptions.schedules)));
+  v.push_back(real("export.sheet_width_mm", "impl.", "stock sheet width, mm (--sheet WxH)",
+                   REF(double, exportOptions.sheets.nesting.sheetWidth), 0, kInf, true));
+  v.push_back(real("export.sheet_height_mm", "impl.", "stock sheet height, mm (--sheet WxH)",
+                   REF(double, exportOptions.sheets.nesting.sheetHeight), 0, kInf, true));
+  v.push_back(real("export.spacing_mm", "impl.", "distance between nested parts, mm",
+                   REF(double, exportOptions.sheets.nesting.spacing), 0, kInf, false, "--spacing"));
+  v.push_back(real("export.margin_mm", "impl.", "distance of parts from the sheet edge, mm",
+                   REF(double, exportOptions.sheets.nesting.margin), 0, kInf, false, "--margin"));
+  v.push_back(real("export.nesting_accuracy", "impl.", "libnest2d placer accuracy (0 to 1)",
+                   REF(double, exportOptions.sheets.nesting.accuracy), 0, 1, true));
+  v.push_back(integer("export.nesting_max_failures", "impl.",
+                      "failed placements before a sheet is closed",
+                      REF(int, exportOptions.sheets.nesting.maxFailuresPerSheet), 1, 10000));
+  v.push_back(text("export.material", "impl.", "sheet material written on the sheets",
+                   REF(std::string, exportOptions.sheets.material), "--material"));
+  v.push_back(real("export.thickness_mm", "impl.", "sheet thickness written on the sheets, mm",
+                   REF(double, exportOptions.sheets.thicknessMm), 0, kInf, true, "--thickness"));
+  v.push_back(real("export.max_text_height_mm", "impl.", "largest height of part ids and labels, mm",
+                   REF(double, exportOptions.sheets.maxTextHeightMm), 0, kInf, true));
+  v.push_back(integer("export.flat_samples", "impl.",
+                      "samples per side of a curved panel's development",
+                      REF(int, exportOptions.sheets.flat.samples), 1, 1000));
+  v.push_back(real("export.flat_planar_tolerance_mm", "impl.",
+                   "panels flatter than this are cut as their outline, mm",
+                   REF(double, exportOptions.sheets.flat.planarToleranceMm), 0, kInf, false));
+  v.push_back(integer("export.flat_iterations", "impl.", "iterations of the development",
+                      REF(int, exportOptions.sheets.flat.maxIterations), 1, 100000));
+  v.push_back(real("export.flat_inset_mm", "impl.", "flat patterns inset by this, mm",
+                   REF(double, exportOptions.sheets.flat.insetMm), 0, kInf, false));
+  v.push_back(choice("export.step_schema", "impl.", "STEP application protocol",
+                     REF(StepSchema, exportOptions.stepOptions.schema),
+                     {{"AP214", StepSchema::kAP214}, {"AP242", StepSchema::kAP242}}));
+  v.push_back(real("export.panel_thickness_mm", "impl.",
+                   "STEP panels as solids of this thickness, mm (0: surfaces)",
+                   REF(double, exportOptions.stepOptions.panelThicknessMm), 0, kInf, false,
+                   "--panel-thickness"));
+  {
+    ConfigOption o;
+    o.key = "export.beam_section";
+    o.section = "impl.";
+    o.help = "section of beams and webs: rect:WxH, rect:W or circle:D, mm";
+    o.flag = "--beam-section";
+    o.get = [](const RunConfig& c) {
+      const BeamSection& s = c.exportOptions.stepOptions.beamSection;
+      std::ostringstream t;
+      t.precision(15);
+      if (s.shape == BeamSection::Shape::kCircular) t << "circle:" << s.diameterMm;
+      else t << "rect:" << s.widthMm << "x" << s.heightMm;
+      return json(t.str());
+    };
+    o.set = [](RunConfig& c, const json& j) -> std::string {
+      if (!j.is_string()) return "expected a string such as rect:60x120";
+      auto s = parseBeamSection(j.get<std::string>());
+      if (!s) return s.status().message();
+      c.exportOptions.stepOptions.beamSection = s.value();
+      return "";
+    };
+    v.push_back(o);
+  }
+  v.push_back(real("export.hub_radius_mm", "impl.", "node hub radius, mm (0: from the section)",
+                   REF(double, exportOptions.stepOptions.hubRadiusMm), 0, kInf, false));
+  v.push_back(real("export.stub_length_mm", "impl.", "node stub length, mm (0: automatic)",
+                   REF(double, exportOptions.stepOptions.stubLengthMm), 0, kInf, false));
+  v.push_back(boolean("export.check_shapes", "impl.", "check every STEP shape on write (BRepCheck)",
+                      REF(bool, exportOptions.stepOptions.checkShapes)));
+  return v;
+}
+
+#undef REF
+
+std::pair<std::string, std::string> splitKey(const std::string& key) {
+  const size_t dot = key.rfind('.');
+  return {key.substr(0, dot), key.substr(dot + 1)};
+}
+
+// Flattens nested objects into dotted keys.
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) flatten(*it, key, out);
+    else out.emplace_back(key, *it);
+  }
+}
+
+json tomlToJson(const toml::value& v) {
+  if (v.is_table()) {
+    json j = json::object();
+    for (const auto& kv : v.as_table()) j[kv.first] = tomlToJson(kv.second);
+    return j;
+  }
+  if (v.is_array()) {
+    json j = json::array();
+    for (const auto& e : v.as_array()) j.push_back(tomlToJson(e));
+    return j;
+  }
+  if (v.is_boolean()) return v.as_boolean();
+  if (v.is_integer()) return static_cast<long long>(v.as_integer());
+  if (v.is_floating()) return v.as_floating();
+  if (v.is_string()) return v.as_string().str;
+  throw std::runtime_error("unsupported TOML value (dates are not options)");
+}
+
+std::string tomlValue(const json& j) {
+  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_string()) return j.dump();
+  if (j.is_number_integer() || j.is_number_unsigned()) return j.dump();
+  if (j.is_number_float()) {
+    const double d = j.get<double>();
+    std::string s = json(d).dump();  // shortest round-trip form
+    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    return s;
+  }
+  return j.dump();
+}
+
+}  // namespace
+
+const std::vector<ConfigOption>& configOptions() {
+  static const std::vector<ConfigOption> options = buildOptions();
+  return options;
+}
+
+nlohmann::json configToJson(const RunConfig& config) {
+  json j = json::object();
+  for (const auto& o : configOptions()) j[json::json_pointer("/" + [&] {
+    std::string p = o.key;
+    for (char& ch : p)
+      if (ch == '.') ch = '/';
+    return p;
+  }())] = o.get(config);
+  return j;
+}
+
+Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) return Status::invalidInput(source + ": expected an object of option tables");
+  std::vector<std::pair<std::string, json>> values;
+  flatten(j, "", values);
+  for (const auto& [key, value] : values) {
+    const ConfigOption* option = nullptr;
+    for (const auto& o : configOptions())
+      if (o.key == key) option = &o;
+    if (!option)
+      return Status::invalidInput(source + ": unknown option '" + key +
+                                  "' (rotpatch config --print lists them)");
+    const std::string problem = option->set(config, value);
+    if (!problem.empty()) return Status::invalidInput(source + ": " + key + ": " + problem);
+  }
+  return Status::ok();
+}
+
+Status loadConfigFile(RunConfig& config, const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return Status::io(path + ": file does not exist");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::io(path + ": cannot be opened for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string ext = fileExtension(path);
+  json j;
+  if (ext == "json") {
+    try {
+      j = json::parse(ss.str());
+    } catch (const json::exception& e) {
+      std::string m = e.what();
+      return Status::invalidInput(path + ": not valid JSON: " + m.substr(0, m.find('\n')));
+    }
+  } else if (ext == "toml") {
+    try {
+      std::istringstream is(ss.str());
+      j = tomlToJson(toml::parse(is, path));
+    } catch (const std::exception& e) {
+      // toml11 explains over several lines; the first names the problem.
+      std::string m = e.what();
+      m = m.substr(0, m.find('\n'));
+      if (m.rfind("[error] ", 0) == 0) m = m.substr(8);
+      return Status::invalidInput(path + ": not valid TOML: " + m);
+    }
+  } else {
+    return Status::invalidInput(path + ": a configuration is a .toml or .json file");
+  }
+  return applyConfigJson(config, j, path);
+}
+
+std::string configToToml(const RunConfig& config) {
+  std::ostringstream s;
+  s << "# rotpatch configuration (rotpatch run MESH --config FILE; flags override it).\n"
+       "# Each option: its value, then the paper section its default comes from (Liu et al.,\n"
+       "# ACM TOG 2025; \"impl.\": a choice of this implementation) and what it does.\n"
+       "# Distances of the method are in normalised units (longest bounding-box edge 1) unless\n"
+       "# the name says otherwise; fabrication and export are in millimetres.\n";
+  std::string table;
+  for (const auto& o : configOptions()) {
+    const auto [t, name] = splitKey(o.key);
+    if (t != table) {
+      s << "\n[" << t << "]\n";
+      table = t;
+    }
+    std::string line = name + " = " + tomlValue(o.get(config));
+    if (line.size() < 38) line += std::string(38 - line.size(), ' ');
+    s << line << "  # " << o.section << ": " << o.help;
+    if (!o.flag.empty()) s << " [" << o.flag << "]";
+    s << "\n";
+  }
+  return s.str();
+}
+
+Status writeConfigJson(const std::string& path, const RunConfig& config) {
+  const std::string text = configToJson(config).dump(2) + "\n";
+  return writeFileAtomically(path, [&](std::ostream& out) {
+    out << text;
+    return static_cast<bool>(out);
+  });
+}
+
+void RunFlags::add(CLI::App* cmd) {
+  cmd_ = cmd;
+  cmd->add_option("--config", configFile_,
+                  "Options from a TOML or JSON file (rotpatch config --print shows every option; "
+                  "DIR/config.json of a run repeats it); the flags below override it");
+  for (const auto& o : configOptions()) {
+    if (o.flag.empty()) continue;
+    const std::string help = o.help + " (Section " + o.section + "; config " + o.key + ")";
+    if (o.isFlag) {
+      auto value = std::make_shared<bool>(false);
+      cmd->add_flag(o.flag, *value, help);
+      switches_.emplace_back(&o, value);
+    } else {
+      auto value = std::make_shared<std::string>();
+      cmd->add_option(o.flag, *value, help);
+      values_.emplace_back(&o, value);
+    }
+  }
+  cmd->add_option("--sheet", *sheet_,
+                  "Stock sheet size WxH in mm (config export.sheet_width_mm, sheet_height_mm)");
+  cmd->add_flag("--step", *stepOnly_, "With --fabricate: the STEP files (only, unless --dxf)");
+  cmd->add_flag("--dxf", *dxfOnly_, "With --fabricate: the DXF sheets (only, unless --step)");
+  cmd->add_flag("--ap242", "STEP AP242 instead of AP214 (config export.step_schema)");
+  cmd->add_flag("--no-diagonals", "Square frames without diagonal webs (config fabrication.diagonals)");
+}
+
+Result<RunConfig> RunFlags::resolve() const {
+  RunConfig c;
+  if (!configFile_.empty()) ROTPATCH_RETURN_IF_ERROR(loadConfigFile(c, configFile_));
+  for (const auto& [o, value] : values_) {
+    if (cmd_->get_option(o->flag)->count() == 0) continue;
+    json j;
+    char* end = nullptr;
+    const double d = std::strtod(value->c_str(), &end);
+    if (!value->empty() && end && *end == '\0' && o->get(c).is_number()) j = d;
+    else j = *value;
+    const std::string problem = o->set(c, j);
+    if (!problem.empty()) return Status::invalidInput(o->flag + ": " + problem);
+  }
+  for (const auto& [o, value] : switches_)
+    if (*value) o->set(c, json(true));
+  if (cmd_->get_option("--sheet")->count() > 0) {
+    ExportFlags f;
+    f.sheet = *sheet_;
+    auto e = exportOptionsFromFlags(f);
+    if (!e) return e.status();
+    c.exportOptions.sheets.nesting.sheetWidth = e->sheets.nesting.sheetWidth;
+    c.exportOptions.sheets.nesting.sheetHeight = e->sheets.nesting.sheetHeight;
+  }
+  if (*stepOnly_ || *dxfOnly_) {
+    c.exportOptions.step = *stepOnly_;
+    c.exportOptions.dxf = *dxfOnly_;
+    c.exportOptions.view = false;
+  }
+  if (cmd_->get_option("--ap242")->count() > 0) c.exportOptions.stepOptions.schema = StepSchema::kAP242;
+  if (cmd_->get_option("--no-diagonals")->count() > 0) c.fabrication.diagonals = false;
+  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(c.exportOptions));
+  return c;
+}
+
+}  // namespace rotpatch::cli

@@ -1,0 +1,89 @@
+#pragma once
+// The configuration of a run: the options of every stage gathered in one place (style guide:
+// one struct per stage, gathered in a pipeline config the CLI fills from flags or a file).
+// Every option has a key ("segmentation.eps_s"), the paper section its default comes from and
+// a one-line help; the same table reads TOML and JSON files, applies the flags that override
+// them, prints the defaults (`rotpatch config --print`) and writes DIR/config.json, from which
+// `rotpatch run MESH --config DIR/config.json` repeats the run exactly.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "exporters/export_fabrication.h"
+#include "fabrication/fabricate.h"
+#include "geometry/cad/cad_input.h"
+#include "geometry/mesh_check.h"
+#include "geometry/pipeline.h"
+
+namespace rotpatch::cli {
+
+/// Everything `rotpatch run` does.
+struct RunConfig {
+  SurfaceCheckOptions check;   ///< input repair and validation
+  CadMeshOptions cad;          ///< STEP / IGES input
+  PipelineOptions pipeline;    ///< Sections 3-4 (pipeline.edgeLength is set from edgeLength)
+  /// l* in the input's units (Section 3.5, 4.1); 0: about pipeline.targetFaces faces.
+  double edgeLength = 0.0;
+  bool pictures = true;        ///< DIR/pictures/*.png, *.svg
+  int pictureWidth = 1000;     ///< pixels
+  int pictureHeight = 750;
+  bool fabricate = false;      ///< fabricate and export into DIR/fab/
+  fabrication::FabricationOptions fabrication;
+  ExportOptions exportOptions;
+};
+
+/// One option of the configuration.
+struct ConfigOption {
+  std::string key;      ///< "table.name", for example "segmentation.eps_s"
+  std::string section;  ///< the paper section of its default ("3.3"), or "impl." for choices
+                        ///< of this implementation
+  std::string help;     ///< one line, with the unit
+  std::string flag;     ///< the `rotpatch run` flag that overrides it ("--eps-s"), or ""
+  bool isFlag = false;  ///< a switch (--planar) rather than an option with a value
+  std::function<nlohmann::json(const RunConfig&)> get;
+  /// Sets the value; returns "" or what is wrong with it ("must be positive").
+  std::function<std::string(RunConfig&, const nlohmann::json&)> set;
+};
+
+/// Every option, grouped by table, in the order printed.
+const std::vector<ConfigOption>& configOptions();
+
+/// The configuration as a JSON object of tables (every key present).
+nlohmann::json configToJson(const RunConfig& config);
+
+/// Applies a JSON object of tables (a subset of the keys) to `config`. Errors (kInvalidInput,
+/// one line "<source>: <key>: problem"): an unknown key, a value of the wrong type or range.
+Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::string& source);
+
+/// Reads a TOML (.toml) or JSON (.json) configuration file and applies it to `config`.
+Status loadConfigFile(RunConfig& config, const std::string& path);
+
+/// The configuration as TOML with each option's paper section and help as a comment (the
+/// output of `rotpatch config --print`, itself a valid configuration file).
+std::string configToToml(const RunConfig& config);
+
+/// Writes configToJson to `path` atomically.
+Status writeConfigJson(const std::string& path, const RunConfig& config);
+
+/// Flags of `rotpatch run` that override the configuration: adds --config and every option's
+/// flag to `cmd`. After parsing, call applyFlags.
+class RunFlags {
+ public:
+  void add(CLI::App* cmd);
+  /// The configuration: defaults, then the --config file, then the flags given.
+  Result<RunConfig> resolve() const;
+
+ private:
+  std::string configFile_;
+  CLI::App* cmd_ = nullptr;
+  std::vector<std::pair<const ConfigOption*, std::shared_ptr<std::string>>> values_;
+  std::vector<std::pair<const ConfigOption*, std::shared_ptr<bool>>> switches_;
+  std::shared_ptr<std::string> sheet_ = std::make_shared<std::string>();
+  std::shared_ptr<bool> stepOnly_ = std::make_shared<bool>(false);
+  std::shared_ptr<bool> dxfOnly_ = std::make_shared<bool>(false);
+};
+
+}  // namespace rotpatch::cli

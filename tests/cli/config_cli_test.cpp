@@ -1,0 +1,127 @@
+// Configuration: every option from a TOML or JSON file, flags over it, `rotpatch config --print`
+// with the paper sections, and DIR/config.json repeating a run exactly.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace rotpatch {
+namespace {
+
+using testing::CommandResult;
+using testing::TempDir;
+
+std::string cli() { return "'" + testing::cliPath() + "'"; }
+
+TEST(CliConfig, PrintShowsEveryOptionWithItsPaperSectionAndReadsBackAsTheDefaults) {
+  TempDir dir;
+  CommandResult toml = testing::runCommand(cli() + " config --print");
+  ASSERT_EQ(toml.exitCode, 0) << toml.err;
+  CommandResult defaults = testing::runCommand(cli() + " config --json");
+  ASSERT_EQ(defaults.exitCode, 0) << defaults.err;
+  const auto j = nlohmann::json::parse(defaults.out);
+  // The paper's defaults (Section 4) with their sections.
+  for (const char* line : {"eps_s = 0.0025", "wc = 10.0", "wg = 1.0", "wn = 0.1", "wt = 0.01",
+                           "delta_s = 0.05", "nu = 5", "ns = 5", "profile_control_points = 8",
+                           "axis_penalty = 1000.0"}) {
+    SCOPED_TRACE(line);
+    EXPECT_NE(toml.out.find(line), std::string::npos);
+  }
+  EXPECT_NE(toml.out.find("# 3.3, 4: epsilon_s"), std::string::npos);
+  EXPECT_NE(toml.out.find("# 3.4, 4: w_c"), std::string::npos);
+  EXPECT_NE(toml.out.find("# 3.6, 4.1: delta_s"), std::string::npos);
+  EXPECT_NE(toml.out.find("[--eps-s]"), std::string::npos);
+  // Every key of the JSON appears in the TOML, and the TOML reads back as the same values.
+  int keys = 0;
+  for (auto t = j.begin(); t != j.end(); ++t) {
+    ASSERT_TRUE(t->is_object()) << t.key();
+    std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& o,
+                                                                                const std::string& table) {
+      for (auto it = o.begin(); it != o.end(); ++it) {
+        if (it->is_object()) {
+          walk(*it, table + "." + it.key());
+          continue;
+        }
+        ++keys;
+        EXPECT_NE(toml.out.find("[" + table + "]"), std::string::npos) << table;
+        EXPECT_NE(toml.out.find("\n" + it.key() + " = "), std::string::npos) << table << "." << it.key();
+      }
+    };
+    walk(*t, t.key());
+  }
+  EXPECT_GT(keys, 100);
+  testing::writeText(dir.file("defaults.toml"), toml.out);
+  CommandResult back = testing::runCommand(cli() + " config --config '" + dir.file("defaults.toml") + "' --json");
+  ASSERT_EQ(back.exitCode, 0) << back.err;
+  EXPECT_EQ(nlohmann::json::parse(back.out), j);
+  testing::writeText(dir.file("defaults.json"), defaults.out);
+  CommandResult backJson = testing::runCommand(cli() + " config --config '" + dir.file("defaults.json") + "' --json");
+  ASSERT_EQ(backJson.exitCode, 0) << backJson.err;
+  EXPECT_EQ(backJson.out, defaults.out);
+}
+
+TEST(CliConfig, BadConfigurationsAreExitCode2WithOneLineAndNothingWritten) {
+  TempDir dir;
+  testing::writeText(dir.file("mesh.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  struct Case {
+    std::string file, content, expected;
+  };
+  for (const Case& c : {Case{"unknown.toml", "[segmentation]\nepsilon = 0.1\n", "unknown option 'segmentation.epsilon'"},
+                        Case{"type.toml", "[optimization]\nwc = \"ten\"\n", "optimization.wc: expected a number"},
+                        Case{"range.json", R"({"segmentation": {"eps_s": -1}})", "segmentation.eps_s: must be positive"},
+                        Case{"choice.json", R"({"options": {"symmetry": "w"}})", "options.symmetry: expected one of none, auto, x, y, z"},
+                        Case{"syntax.toml", "[segmentation\neps_s = 1\n", "not valid TOML"},
+                        Case{"syntax.json", "{\"a\": ", "not valid JSON"},
+                        Case{"config.yaml", "a: 1\n", "a configuration is a .toml or .json file"}}) {
+    SCOPED_TRACE(c.file);
+    testing::writeText(dir.file(c.file), c.content);
+    CommandResult r = testing::runCommand(cli() + " run mesh.obj --out out --config " + c.file, dir.path().string());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.file + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+  }
+  // A flag's bad value names the flag.
+  CommandResult r = testing::runCommand(cli() + " run mesh.obj --out out --wc -3", dir.path().string());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("--wc: must be zero or positive"), std::string::npos) << r.err;
+}
+
+TEST(CliConfig, FlagsOverrideTheFileAndDirConfigJsonRepeatsTheRunExactly) {
+  TempDir dir;
+  CommandResult ex = testing::runCommand(cli() + " example canopy --triangles 1500 --out canopy.obj",
+                                         dir.path().string());
+  ASSERT_EQ(ex.exitCode, 0) << ex.err;
+  testing::writeText(dir.file("mine.toml"),
+                     "[post_processing]\ndelta_s = 0.08\n[optimization]\nwc = 12\n"
+                     "[segmentation]\neps_s = 0.001\n[pictures]\nwidth = 400\nheight = 300\n");
+  CommandResult a = testing::runCommand(
+      cli() + " run canopy.obj --out a --config mine.toml --eps-s 0.004", dir.path().string());
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  const auto cfg = nlohmann::json::parse(testing::readText(dir.file("a/config.json")));
+  EXPECT_EQ(cfg["segmentation"]["eps_s"], 0.004);  // the flag over the file
+  EXPECT_EQ(cfg["post_processing"]["delta_s"], 0.08);
+  EXPECT_EQ(cfg["optimization"]["wc"], 12.0);
+  EXPECT_EQ(cfg["optimization"]["wg"], 1.0);  // a default
+  for (const char* f : {"input.json", "pictures/layout.png", "pictures/patches.png", "pictures/quadmesh.png",
+                        "pictures/deviation.png", "pictures/layout.svg", "pictures/deviation.svg"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("a/") + f))) << f;
+
+  CommandResult b = testing::runCommand(cli() + " run canopy.obj --out b --config a/config.json",
+                                        dir.path().string());
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  for (const char* f : {"config.json", "quadmesh.obj", "patches.json", "layout.json", "pictures/quadmesh.png",
+                        "pictures/quadmesh.svg"}) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(testing::readText(dir.file(std::string("a/") + f)), testing::readText(dir.file(std::string("b/") + f)));
+  }
+  // The staging directories are gone; only a, b and the inputs remain.
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a", "b", "canopy.obj", "mine.toml"}));
+}
+
+}  // namespace
+}  // namespace rotpatch
