@@ -71,7 +71,7 @@ TEST(CliConfig, BadConfigurationsAreExitCode2WithOneLineAndNothingWritten) {
   };
   for (const Case& c : {Case{"unknown.toml", "[segmentation]\nepsilon = 0.1\n", "unknown option 'segmentation.epsilon'"},
                         Case{"type.toml", "[optimization]\nwc = \"ten\"\n", "optimization.wc: expected a number"},
-                        Case{"range.json", R"({"segmentation": {"eps_s": -1}})", "segmentation.eps_s: must be positive"},
+                        Case{"range.json", R"({"segmentation": {"eps_s": -1}})", "segmentation.eps_s: must be above 0 and at most 1, got -1"},
                         Case{"choice.json", R"({"options": {"symmetry": "w"}})", "options.symmetry: expected one of none, auto, x, y, z"},
                         Case{"syntax.toml", "[segmentation\neps_s = 1\n", "not valid TOML"},
                         Case{"syntax.json", "{\"a\": ", "not valid JSON"},
