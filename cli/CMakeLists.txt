@@ -8,6 +8,7 @@ add_executable(rotpatch
   cmd_fabricate.cpp
   cmd_fit.cpp
   cmd_info.cpp
+  cmd_remesh.cpp
   cmd_report.cpp
   cmd_run.cpp
   cmd_sweep.cpp

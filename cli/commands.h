@@ -18,5 +18,6 @@ void registerSweep(CLI::App& app);
 void registerFabricate(CLI::App& app);
 void registerVerify(CLI::App& app);
 void registerExport(CLI::App& app);
+void registerRemesh(CLI::App& app);
 
 }  // namespace rotpatch::cli
