@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "cli/cli_common.h"
@@ -65,11 +66,18 @@ int runCommand(const RunOpts& o) {
   RunConfig cfg = resolved.value();
   StderrProgress progress(globalOptions().quiet);
   installInterruptHandler();
-  auto fail = [&progress](const Status& failure) {
-    progress.finish();
-    return reportFailure(failure);
-  };
   StagedDirectory staged(o.out);
+  // Failures name the files by where they would have been (DIR/..., not the staging directory).
+  auto fail = [&progress, &staged, &o](const Status& failure) {
+    progress.finish();
+    std::string m = failure.message();
+    if (!staged.path().empty()) {
+      for (std::size_t at; (at = m.find(staged.path())) != std::string::npos;)
+        m.replace(at, staged.path().size(), o.out);
+    }
+    m = std::regex_replace(m, std::regex("/\\.export-[0-9]+/"), "/");
+    return reportFailure(Status(failure.code(), m));
+  };
   if (Status opened = staged.open(); !opened) return fail(opened);
   const std::string tmp = staged.path();
 
@@ -88,7 +96,7 @@ int runCommand(const RunOpts& o) {
   po.progress = &progress;
   auto res = runPipeline(in.value(), po);
   progress.finish();
-  if (!res) return reportFailure(res.status());
+  if (!res) return fail(res.status());
   const SymmetryDetection& sym = res->symmetry;
   if (po.symmetry == SymmetryMode::kAuto && !sym.found)
     warn(o.mesh + ": no mirror symmetry found (best error " + std::to_string(sym.error) + ")");

@@ -27,7 +27,9 @@ std::string exampleMesh(const TempDir& dir, const std::string& name, int triangl
 TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "c1-canopy", 1500);
-  CommandResult r = testing::runCommand(cli() + " run " + mesh + " --out run --fabricate", dir.path().string());
+  // The canopy is about 17 units long: metres, with panels of about 1.5 m (a few dozen parts).
+  CommandResult r = testing::runCommand(cli() + " run " + mesh + " --out run --fabricate --units m --edge-length 1.5",
+                                        dir.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   // Progress lines on stderr (not a terminal: plain lines), one per stage.
   for (const char* stage : {"load done", "segmentation done", "optimisation done", "pictures done",
@@ -46,6 +48,14 @@ TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
   EXPECT_NE(html.find("Fabrication schedule"), std::string::npos);
   EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos);
   EXPECT_NE(html.find("Input <code>" + mesh + "</code>"), std::string::npos);
+  // The same canopy read as millimetres: members shorter than their 60 x 120 mm section cannot
+  // be cut. The failure is one line naming the file by its place in DIR, and nothing remains.
+  CommandResult mm = testing::runCommand(cli() + " --quiet run " + mesh + " --out mm --fabricate --edge-length 1.5",
+                                         dir.path().string());
+  EXPECT_NE(mm.exitCode, 0);
+  EXPECT_EQ(testing::lineCount(mm.err), 1) << mm.err;
+  EXPECT_EQ(mm.err.rfind("rotpatch: mm/fab/", 0), 0u) << mm.err;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{mesh, "run"}));
   // Quiet: no progress, no summary.
   CommandResult q = testing::runCommand(cli() + " --quiet run " + mesh + " --out quiet", dir.path().string());
   ASSERT_EQ(q.exitCode, 0) << q.err;
