@@ -130,14 +130,23 @@ void draw(cairo_t* cr, const Picture& pic, const PictureOptions& opt) {
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   if (!pic.title.empty()) {
-    cairo_set_font_size(cr, 18);
-    cairo_move_to(cr, m, m + 16);
-    cairo_show_text(cr, pic.title.c_str());
-    cairo_set_font_size(cr, 13);
-    for (size_t i = 0; i < pic.notes.size(); ++i) {
-      cairo_move_to(cr, m, m + 36 + 16 * static_cast<double>(i));
-      cairo_show_text(cr, pic.notes[i].c_str());
-    }
+    // Text wider than the picture (less its margins) is set smaller so that it fits.
+    auto showFitted = [&](const std::string& text, double size, double y) {
+      const double room = W - 2 * m;
+      // Hinted glyph widths do not scale exactly with the size: shrink until it fits.
+      for (int k = 0; k < 8; ++k) {
+        cairo_set_font_size(cr, size);
+        cairo_text_extents_t ext;
+        cairo_text_extents(cr, text.c_str(), &ext);
+        const double wide = std::max(ext.x_advance, ext.x_bearing + ext.width);  // ink may overhang
+        if (!(wide > room) || size < 4) break;
+        size *= 0.98 * room / wide;
+      }
+      cairo_move_to(cr, m, y);
+      cairo_show_text(cr, text.c_str());
+    };
+    showFitted(pic.title, 18, m + 16);
+    for (size_t i = 0; i < pic.notes.size(); ++i) showFitted(pic.notes[i], 13, m + 36 + 16 * static_cast<double>(i));
   }
   if (!pic.legend.empty()) {
     cairo_set_font_size(cr, 12);

@@ -130,7 +130,7 @@ RunPictures runPictures(const InputSurface& input, const PipelineResult& res) {
     p.title = "Deviation of the final mesh from the input";
     p.notes = {"RMS " + fmt("%.3g", st.rmsDeviation) + ", largest " + fmt("%.3g", st.maxDeviation) +
                " of the bounding-box diagonal (" + fmt("%.3g", st.maxDeviation * tf.lengthToInput(diag)) +
-               " input units)"};
+               " input units); colours: per face the mean of its corners"};
     out.names.push_back("deviation");
     out.pictures.push_back(std::move(p));
   }

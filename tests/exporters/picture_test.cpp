@@ -100,6 +100,30 @@ TEST(Picture, FlatShadingOfAFaceSeenHeadOnIsItsColourAndTheBackgroundStaysWhite)
   EXPECT_GT(img.at(45, 100)[0], 100);
 }
 
+TEST(Picture, LongTitlesAndNotesAreSetSmallerToStayInsideThePicture) {
+  Picture pic;
+  addSquare(pic.mesh, 0, 0, 2.0, -1.0);
+  pic.faceColours = {{1.0, 0.0, 0.0}};
+  pic.title = "Final mesh: one colour per row of congruent faces, transition faces white";
+  pic.notes = {"n_f 198, k_f 14, n_t 91, r = 1 - (k_f + n_t) / n_f = 0.470, and a long note after it"};
+  PictureOptions o = topView(300, 300);
+  o.margin = 0.05;
+  auto png = renderPng(pic, o);
+  ASSERT_TRUE(png) << png.status().message();
+  const Image img = decodePng(png.value());
+  // The text band (above the drawing area) has ink, and none in the right margin.
+  const int m = static_cast<int>(o.margin * 300);
+  int ink = 0, inkInMargin = 0;
+  for (int y = 0; y < m + 24 + 16; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const bool dark = img.at(x, y)[0] < 128;
+      ink += dark;
+      if (x >= img.width - m + 1) inkInMargin += dark;
+    }
+  EXPECT_GT(ink, 100);
+  EXPECT_EQ(inkInMargin, 0);
+}
+
 TEST(Picture, NearerFacesAreDrawnOverFartherOnesWhateverTheirOrder) {
   for (bool nearFirst : {true, false}) {
     SCOPED_TRACE(nearFirst ? "near face first" : "far face first");
