@@ -91,6 +91,7 @@ add_executable(cli_tests
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
   rotpatch::occt nlohmann_json::nlohmann_json rotpatch_test_support)
+target_compile_definitions(cli_tests PRIVATE ROTPATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -63,6 +63,20 @@ TEST(CliConfig, PrintShowsEveryOptionWithItsPaperSectionAndReadsBackAsTheDefault
   EXPECT_EQ(backJson.out, defaults.out);
 }
 
+TEST(CliConfig, DocsListEveryOptionAsPrinted) {
+  // docs/options.md holds `rotpatch config --print` verbatim in its one toml block.
+  CommandResult toml = testing::runCommand(cli() + " config --print");
+  ASSERT_EQ(toml.exitCode, 0) << toml.err;
+  const std::string doc = testing::readText(std::string(ROTPATCH_SOURCE_DIR) + "/docs/options.md");
+  const std::string open = "```toml\n";
+  const size_t begin = doc.find(open);
+  ASSERT_NE(begin, std::string::npos) << "no toml block in docs/options.md";
+  const size_t end = doc.find("```", begin + open.size());
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(doc.substr(begin + open.size(), end - begin - open.size()), toml.out)
+      << "docs/options.md is out of date: regenerate its block with rotpatch config --print";
+}
+
 TEST(CliConfig, BadConfigurationsAreExitCode2WithOneLineAndNothingWritten) {
   TempDir dir;
   testing::writeText(dir.file("mesh.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
