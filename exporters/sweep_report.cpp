@@ -99,10 +99,13 @@ void drawPlot(cairo_t* cr, const SweepTable& t, double W, double H) {
   cairo_show_text(cr, "r = 1 - (k_f + n_t) / n_f");
   cairo_restore(cr);
   // Series: every parameter but the first.
-  std::map<std::vector<std::string>, std::vector<const SweepRow*>> series;
+  // In the order of the grid (first appearance), so that "wc 5" comes before "wc 10".
+  std::vector<std::pair<std::vector<std::string>, std::vector<const SweepRow*>>> series;
   for (const auto* r : ok) {
     std::vector<std::string> key(r->values.begin() + std::min<size_t>(1, r->values.size()), r->values.end());
-    series[key].push_back(r);
+    auto it = std::find_if(series.begin(), series.end(), [&](const auto& s) { return s.first == key; });
+    if (it == series.end()) it = series.insert(series.end(), {key, {}});
+    it->second.push_back(r);
   }
   const auto colours = categoryColours(static_cast<int>(std::max<size_t>(1, series.size())));
   int si = 0;
