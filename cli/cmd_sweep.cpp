@@ -142,6 +142,13 @@ Status writeText(const std::string& path, const std::string& text) {
   });
 }
 
+// `text` as one single-quoted shell word ('it'\''s').
+std::string shellQuoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 std::string slurmScript(const std::string& mesh, const std::string& dir, size_t n, int threads) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
@@ -159,8 +166,8 @@ std::string slurmScript(const std::string& mesh, const std::string& dir, size_t 
        "set -euo pipefail\n"
        "ROTPATCH=${ROTPATCH:-rotpatch}\n"
        "id=$(printf 'p%03d' \"$SLURM_ARRAY_TASK_ID\")\n"
-       "\"$ROTPATCH\" --quiet run '" << mesh << "' --out '" << dir << "/runs/$id' --config '" << dir
-    << "/points/$id.json' --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
+       "\"$ROTPATCH\" --quiet run " << shellQuoted(mesh) << " --out " << shellQuoted(dir + "/runs/")
+    << "\"$id\" --config " << shellQuoted(dir + "/points/") << "\"$id\".json --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
   return s.str();
 }
 

@@ -91,12 +91,18 @@ TEST(CliSweep, GridRunsInParallelIntoATablePlotAndSlurmScript) {
       << csv;
   const std::string slurm = testing::readText(dir.file("s/slurm_array.sh"));
   EXPECT_NE(slurm.find("#SBATCH --array=0-3"), std::string::npos) << slurm;
-  EXPECT_NE(slurm.find("--config 's/points/$id.json'"), std::string::npos) << slurm;
   // --collect rebuilds the same table from the finished runs.
   std::filesystem::remove(dir.file("s/sweep.csv"));
   CommandResult c = testing::runCommand(cli() + " sweep --collect s", dir.path().string());
   ASSERT_EQ(c.exitCode, 0) << c.err;
   EXPECT_EQ(testing::readText(dir.file("s/sweep.csv")), csv);
+  // The array task runs the same point again (bash ignores the #SBATCH lines): same files.
+  const std::string before = testing::readText(dir.file("s/runs/p003/quadmesh.obj"));
+  CommandResult task = testing::runCommand("SLURM_ARRAY_TASK_ID=3 ROTPATCH=" + cli() + " bash s/slurm_array.sh",
+                                           dir.path().string());
+  ASSERT_EQ(task.exitCode, 0) << task.err << "\n" << slurm;
+  EXPECT_EQ(testing::readText(dir.file("s/runs/p003/quadmesh.obj")), before);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s/runs/$id"))) << slurm;
   // A bad parameter is one line, exit 2.
   CommandResult bad = testing::runCommand(cli() + " sweep " + mesh + " --param epsilon=1,2 --out t", dir.path().string());
   EXPECT_EQ(bad.exitCode, 2);
