@@ -45,3 +45,4 @@ target_link_libraries(rotpatch_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE CGAL::CGAL CGAL::Eigen3_support Ceres::ceres TBB::tbb nlohmann_json::nlohmann_json)
 rotpatch_warnings(rotpatch_geometry)
+add_subdirectory(cad)

@@ -12,6 +12,7 @@
 #include "geometry/layout_state.h"
 #include "geometry/patch_assessment.h"
 #include "geometry/path_tracer.h"
+#include "geometry/progress.h"
 
 namespace rotpatch {
 
@@ -35,6 +36,9 @@ struct InsertionOptions {
   /// path from splitting patches that are already fine (for example a path along a whole
   /// canopy to cut one thin failing patch), which the simplification would have to undo.
   bool preferFailingOnly = true;
+  /// Reports insertions / maxPaths; once cancelled, the insertion stops after the current path
+  /// (the caller then returns Status::interrupted).
+  ProgressRange progress;
 };
 
 /// How the insertion ended.

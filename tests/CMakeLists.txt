@@ -15,6 +15,7 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 add_executable(geometry_tests
   examples/c1_sweep_test.cpp
   geometry/axis_fit_test.cpp
+  geometry/cad/cad_input_test.cpp
   geometry/bspline_test.cpp
   geometry/closest_point_test.cpp
   geometry/cross_field_test.cpp
@@ -37,8 +38,8 @@ add_executable(geometry_tests
   geometry/symmetry_test.cpp
   geometry/tessellation_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::examples Threads::Threads
-  rotpatch_test_support)
+target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::cad_input
+  rotpatch::examples rotpatch::occt Threads::Threads rotpatch_test_support)
 rotpatch_warnings(geometry_tests)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
@@ -61,12 +62,15 @@ add_executable(exporters_tests
   exporters/dxf_writer_test.cpp
   exporters/export_fabrication_test.cpp
   exporters/flat_pattern_test.cpp
+  exporters/html_report_test.cpp
   exporters/nesting_test.cpp
+  exporters/picture_test.cpp
+  exporters/sheet_preview_test.cpp
   exporters/step_writer_test.cpp
 )
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(exporters_tests PRIVATE rotpatch::exporters rotpatch::fabrication
-  rotpatch::examples rotpatch::occt TinyGLTF::TinyGLTF rotpatch_test_support
+  rotpatch::examples rotpatch::occt TinyGLTF::TinyGLTF PkgConfig::CAIRO rotpatch_test_support
   nlohmann_json::nlohmann_json)
 target_compile_definitions(exporters_tests PRIVATE
   ROTPATCH_SYSTEM_PYTHON="${ROTPATCH_SYSTEM_PYTHON}"
@@ -75,16 +79,21 @@ rotpatch_warnings(exporters_tests)
 gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
+  cli/cad_input_cli_test.cpp
   cli/cmd_export_test.cpp
+  cli/config_cli_test.cpp
   cli/fabricate_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
+  cli/interrupt_test.cpp
+  cli/remesh_cli_test.cpp
+  cli/report_sweep_cli_test.cpp
   cli/run_test.cpp
   cli/segment_cli_test.cpp
-  cli/remesh_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
-  nlohmann_json::nlohmann_json rotpatch_test_support)
+  rotpatch::occt nlohmann_json::nlohmann_json rotpatch_test_support)
+target_compile_definitions(cli_tests PRIVATE ROTPATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
