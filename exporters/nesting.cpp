@@ -80,6 +80,7 @@ class Nester {
   }
 
   NestingResult run() {
+    if (partsPerSheet() > o_.shelfPackingAbove) return shelves();
     NestingResult r;
     r.sheetArea = o_.sheetWidth * o_.sheetHeight;
     // Full-sheet patterns of the classes, independent of each other: on several threads.
@@ -133,6 +134,104 @@ class Nester {
   }
 
  private:
+  /// Parts per sheet on average over the instances, by inflated hull area.
+  double partsPerSheet() const {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t si = 0; si < shapes_.size(); ++si) {
+      if (!prep_[si].fits) continue;
+      const size_t c = shapes_[si].instanceIds.size();
+      sum += static_cast<double>(c) * binArea_ / inflatedArea(static_cast<int>(si));
+      n += c;
+    }
+    return n == 0 ? 0.0 : sum / static_cast<double>(n);
+  }
+
+  /// First-fit decreasing height on shelves: each part in the allowed rotation whose bounding
+  /// box is lowest (landscape), the parts sorted by that height (then by class, so that a
+  /// class stays together), each put on the first shelf of any sheet with room, else on a new
+  /// shelf of the first sheet with room, else on a new sheet. Boxes are `spacing` apart and
+  /// `margin` from the sheet edges, so the parts are too.
+  NestingResult shelves() const {
+    NestingResult r;
+    r.sheetArea = o_.sheetWidth * o_.sheetHeight;
+    const double x0 = o_.margin, y0 = o_.margin;
+    const double x1 = o_.sheetWidth - o_.margin, y1 = o_.sheetHeight - o_.margin;
+    struct Oriented {
+      double rotation = 0.0, w = 0.0, h = 0.0;
+      Vec2 low = Vec2::Zero();  ///< lower-left corner of the rotated outline's box
+      bool fits = false;
+    };
+    std::vector<Oriented> best(shapes_.size());
+    for (size_t si = 0; si < shapes_.size(); ++si) {
+      for (double d : o_.rotationsDeg) {
+        const double a = d * kPi / 180.0, ca = std::cos(a), sa = std::sin(a);
+        Eigen::AlignedBox2d box;
+        for (const Vec2& q : shapes_[si].outline)
+          box.extend(Vec2(ca * q.x() - sa * q.y(), sa * q.x() + ca * q.y()));
+        const Vec2 size = box.sizes();
+        if (size.x() > x1 - x0 || size.y() > y1 - y0) continue;
+        Oriented& b = best[si];
+        if (!b.fits || size.y() < b.h - 1e-9) b = {a, size.x(), size.y(), box.min(), true};
+      }
+    }
+    std::vector<Slot> order;
+    for (size_t si = 0; si < shapes_.size(); ++si)
+      for (size_t k = 0; k < shapes_[si].instanceIds.size(); ++k) {
+        if (best[si].fits)
+          order.push_back({static_cast<int>(si), static_cast<int>(k)});
+        else
+          r.unplaced.push_back({static_cast<int>(si), static_cast<int>(k)});
+      }
+    std::stable_sort(order.begin(), order.end(), [&](const Slot& a, const Slot& b) {
+      return best[a.shape].h > best[b.shape].h;
+    });
+    struct Shelf {
+      int sheet;
+      double y, h, x;  ///< bottom, height, next free x
+    };
+    std::vector<Shelf> shelves;
+    std::vector<double> sheetTop;  ///< per sheet: lowest y where a new shelf may start
+    for (const Slot& sl : order) {
+      const Oriented& b = best[sl.shape];
+      Shelf* at = nullptr;
+      for (Shelf& s : shelves)
+        if (b.h <= s.h && s.x + b.w <= x1 + 1e-9) {
+          at = &s;
+          break;
+        }
+      if (!at) {
+        int sheet = -1;
+        for (size_t k = 0; k < sheetTop.size() && sheet < 0; ++k)
+          if (sheetTop[k] + b.h <= y1 + 1e-9) sheet = static_cast<int>(k);
+        if (sheet < 0) {
+          sheet = static_cast<int>(sheetTop.size());
+          sheetTop.push_back(y0);
+        }
+        shelves.push_back({sheet, sheetTop[sheet], b.h, x0});
+        sheetTop[sheet] += b.h + o_.spacing;
+        at = &shelves.back();
+      }
+      NestPlacement p;
+      p.shape = sl.shape;
+      p.instance = sl.instance;
+      p.sheet = at->sheet;
+      p.rotation = b.rotation;
+      p.translation = Vec2(at->x, at->y) - b.low;
+      r.placements.push_back(p);
+      at->x += b.w + o_.spacing;
+    }
+    r.numSheets = static_cast<int>(sheetTop.size());
+    std::sort(r.placements.begin(), r.placements.end(),
+              [](const NestPlacement& a, const NestPlacement& b) {
+                return std::tie(a.sheet, a.shape, a.instance) <
+                       std::tie(b.sheet, b.shape, b.instance);
+              });
+    r.sheetPartArea.assign(r.numSheets, 0.0);
+    for (const auto& p : r.placements) r.sheetPartArea[p.sheet] += prep_[p.shape].area;
+    return r;
+  }
+
   /// A full sheet of one class: the placements of its copies (sheet and instance unset), or
   /// nothing when the class is better mixed with others.
   struct Pattern {

@@ -1,9 +1,10 @@
 #pragma once
 // Nesting of flat parts onto rectangular stock sheets with libnest2d's no-fit-polygon placer
-// (issue 6, item 2). Congruent parts come in classes: a class with more parts than one sheet
-// holds is nested once onto a full sheet and that sheet is repeated; what remains of all classes
-// is nested together, one sheet after the other. Deterministic: classes' full sheets are nested
-// on several threads independently of each other, everything else in a fixed order.
+// (issue 6, item 2), or on shelves when many small parts go on each sheet (shelfPackingAbove).
+// Congruent parts come in classes: a class with more parts than one sheet holds is nested once onto
+// a full sheet and that sheet is repeated; what remains of all classes is nested together, one
+// sheet after the other. Deterministic: classes' full sheets are nested on several threads
+// independently of each other, everything else in a fixed order.
 
 #include <string>
 #include <vector>
@@ -29,6 +30,12 @@ struct NestingOptions {
   int maxFailuresPerSheet = 6;
   /// Integer units per millimetre of libnest2d's clipper backend coordinates.
   double unitsPerMm = 1000.0;
+  /// When a sheet holds more than this many parts on average (by area), the parts are packed
+  /// on shelves by their bounding boxes (first-fit decreasing height) instead of by the
+  /// no-fit-polygon placer, whose cost grows with the square of the parts per sheet (measured:
+  /// 3,500 panels of about 130 x 180 mm took 8 minutes; shelves take milliseconds). Small
+  /// near-rectangular panels lose little yield on shelves. 0 always uses shelves.
+  double shelfPackingAbove = 24.0;
 };
 
 /// One class of congruent flat parts: the outline (mm, any orientation, not repeated at the end)

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <map>
 #include <random>
+#include <set>
 
 #include "tests/exporters/exporters_test_support.h"
 
@@ -138,6 +140,44 @@ TEST(Nesting, FullSheetsOfOneClassRepeat) {
   }
   // Area bound: no sheet holds more than its area allows.
   for (double area : r->sheetPartArea) EXPECT_LE(area, r->sheetArea);
+}
+
+// Many small panels (about 180 per sheet): packed on shelves, still inside, apart and complete,
+// with a yield a fabricator accepts for near-rectangular parts, and fast.
+TEST(Nesting, ManySmallPartsGoOnShelves) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> size(120.0, 200.0), jitter(-10.0, 10.0);
+  std::vector<NestShape> shapes;
+  for (int c = 0; c < 60; ++c) {
+    NestShape s;
+    s.classId = "P-" + std::to_string(c);
+    const double w = size(rng), h = size(rng);
+    s.outline = {{0, 0},
+                 {w + jitter(rng), jitter(rng)},
+                 {w + jitter(rng), h + jitter(rng)},
+                 {jitter(rng), h}};
+    for (int k = 0; k < 30; ++k) s.instanceIds.push_back(s.classId + "-" + std::to_string(k));
+    shapes.push_back(s);
+  }
+  NestingOptions o;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = nestParts(shapes, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_TRUE(r->unplaced.empty());
+  checkNesting(shapes, *r, o);
+  EXPECT_GT(r->yield(), 0.6);
+  EXPECT_LT(seconds, 5.0);  // the no-fit-polygon placer needs minutes here
+  // Shelves are used: every part's rotated box rests on a shelf, so parts of one sheet share
+  // few distinct lowest y values (one per shelf), far fewer than parts.
+  std::map<int, std::set<long>> bottoms;
+  for (const auto& p : r->placements) {
+    double low = 1e300;
+    for (const Vec2& q : shapes[p.shape].outline) low = std::min(low, p.apply(q).y());
+    bottoms[p.sheet].insert(std::lround(low * 1000));
+  }
+  for (const auto& [sheet, ys] : bottoms) EXPECT_LT(ys.size(), 20u) << "sheet " << sheet;
 }
 
 TEST(Nesting, SameInputSameResult) {
