@@ -78,6 +78,7 @@ using fabrication::PanelSurfaceType;
 /// A failure while building a shape (turned into a Status at the module edge).
 struct ShapeError {
   std::string message;
+  bool badOption = false;  ///< the options do not suit the part (a section too large, ...)
 };
 
 gp_Pnt pnt(const Vec3& p) { return gp_Pnt(p.x(), p.y(), p.z()); }
@@ -137,7 +138,9 @@ TopoDS_Face makeFace(const Handle(Geom_Surface) & s, double u0, double u1, doubl
 void shrink(double& a0, double& a1, double d, double speed0, double speed1) {
   if (d <= 0) return;
   const double s0 = speed0 > 0 ? d / speed0 : 0.0, s1 = speed1 > 0 ? d / speed1 : 0.0;
-  if (s0 + s1 >= a1 - a0) throw ShapeError{"the joint width is larger than the panel"};
+  if (s0 + s1 >= a1 - a0)
+    throw ShapeError{"the joint width is larger than the panel; choose a smaller --joint-width",
+                     true};
   a0 += s0;
   a1 -= s1;
 }
@@ -336,7 +339,11 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
         s[e] = (p.beamCuts[e].point - q).dot(n[e]) / x.dot(n[e]);
         P[e][k] = q + s[e] * x;
       }
-      if (!(s[1] - s[0] > kTol)) throw ShapeError{"the end cuts cross inside the member"};
+      if (!(s[1] - s[0] > kTol))
+        throw ShapeError{
+            "the beam section is too large for this member (its end cuts cross "
+            "inside it); choose a smaller --beam-section",
+            true};
     }
     std::vector<TopoDS_Shape> faces;
     faces.push_back(polygonFace({P[0][3], P[0][2], P[0][1], P[0][0]}));
@@ -535,6 +542,7 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
   const size_t n = prototypes.size();
   std::vector<TopoDS_Shape> shapes(n);
   std::vector<std::string> errors(n);
+  std::vector<char> badOption(n, 0);
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i = next++; i < n; i = next++) {
@@ -542,6 +550,7 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
         shapes[i] = buildShape(prototypes[i], o);
       } catch (const ShapeError& e) {
         errors[i] = prototypes[i].name + ": " + e.message;
+        badOption[i] = e.badOption;
       } catch (const Standard_Failure& e) {
         errors[i] = prototypes[i].name + ": OpenCASCADE: " + e.GetMessageString();
       } catch (const std::exception& e) {
@@ -556,7 +565,7 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
   work();
   for (auto& t : pool) t.join();
   for (size_t i = 0; i < n; ++i)
-    if (!errors[i].empty()) throw ShapeError{errors[i]};
+    if (!errors[i].empty()) throw ShapeError{errors[i], badOption[i] != 0};
   return shapes;
 }
 
@@ -735,6 +744,7 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
     doc->Close();
     return st;
   } catch (const ShapeError& e) {
+    if (e.badOption) return Status::invalidInput(where + ": " + e.message);
     return Status::internal(where + ": " + e.message);
   } catch (const Standard_Failure& e) {
     return Status::internal(where + ": OpenCASCADE: " + e.GetMessageString());

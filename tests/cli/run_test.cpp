@@ -3,11 +3,10 @@
 
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -49,7 +48,9 @@ PolygonSoup readObjIndependently(const std::string& path) {
   return soup;
 }
 
-nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(testing::readText(path)); }
+nlohmann::json readJson(const std::string& path) {
+  return nlohmann::json::parse(testing::readText(path));
+}
 
 std::string exampleMesh(const TempDir& dir, const std::string& name, int triangles) {
   std::string path = dir.file(name + ".obj");
@@ -60,7 +61,8 @@ std::string exampleMesh(const TempDir& dir, const std::string& name, int triangl
 }
 
 CommandResult run(const std::string& mesh, const std::string& out, const std::string& flags = "") {
-  return testing::runCommand(testing::cliPath() + " run '" + mesh + "' --out '" + out + "' " + flags);
+  return testing::runCommand(testing::cliPath() + " run '" + mesh + "' --out '" + out + "' " +
+                             flags);
 }
 
 double diagonal(const PolygonSoup& s) {
@@ -74,14 +76,16 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   const std::string mesh = exampleMesh(dir, "canopy", 4000);
   CommandResult r = run(mesh, dir.file("out"));
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  for (const char* f : {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "report.json"})
+  for (const char* f :
+       {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "report.json"})
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
   // report.json: exactly the listed keys.
   nlohmann::json rep = readJson(dir.file("out/report.json"));
   std::set<std::string> keys;
   for (auto it = rep.begin(); it != rep.end(); ++it) keys.insert(it.key());
-  EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n", "t_seconds",
-                                         "rms_deviation", "max_deviation", "max_kink_deg", "stages"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
+                                         "t_seconds", "rms_deviation", "max_deviation",
+                                         "max_kink_deg", "stages"}));
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_GT(rep["stages"].size(), 5u);
   // Recount from quadmesh.obj.
@@ -91,7 +95,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   for (size_t f = 0; f < q.faces.size(); ++f) {
     EXPECT_EQ(q.faces[f].size(), 4u);
     const std::string& g = q.groupOf(f);
-    if (g == "transition") ++transition;
+    if (g == "transition")
+      ++transition;
     else {
       EXPECT_EQ(g.rfind("row_", 0), 0u) << g;
       rows.insert(g);
@@ -101,7 +106,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_EQ(rep["n_f"].get<int>(), nf);
   EXPECT_EQ(rep["k_f"].get<int>(), static_cast<int>(rows.size()));
   EXPECT_EQ(rep["n_t"].get<int>(), transition);
-  EXPECT_NEAR(rep["r"].get<double>(), 1.0 - static_cast<double>(rows.size() + transition) / nf, 1e-12);
+  EXPECT_NEAR(rep["r"].get<double>(), 1.0 - static_cast<double>(rows.size() + transition) / nf,
+              1e-12);
   // A seamless mesh of congruent rows; the canopy is a C1 assembly.
   const double diag = diagonal(q);
   EXPECT_EQ(testing::expectSeamless(q, 1e-6 * diag), 1);
@@ -130,7 +136,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
     rp.profile = CubicBSpline(ctrl);
     const int nu = p["n_u"], nv = p["n_v"];
     for (int j = 0; j <= nv; ++j)
-      for (int i = 0; i <= nu; ++i) corners.push_back(rp.point(static_cast<double>(i) / nu, static_cast<double>(j) / nv));
+      for (int i = 0; i <= nu; ++i)
+        corners.push_back(rp.point(static_cast<double>(i) / nu, static_cast<double>(j) / nv));
   }
   int unmatched = 0;
   for (size_t f = 0; f < q.faces.size(); ++f) {
@@ -156,8 +163,10 @@ TEST(RunCommand, SameInputAndSeedGiveIdenticalFiles) {
   const std::string mesh = exampleMesh(dir, "canopy", 3000);
   ASSERT_EQ(run(mesh, dir.file("a"), "--seed 4 --threads 2").exitCode, 0);
   ASSERT_EQ(run(mesh, dir.file("b"), "--seed 4 --threads 1").exitCode, 0);
-  for (const char* f : {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "layout.obj"})
-    EXPECT_EQ(testing::readText(dir.file(std::string("a/") + f)), testing::readText(dir.file(std::string("b/") + f)))
+  for (const char* f :
+       {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "layout.obj"})
+    EXPECT_EQ(testing::readText(dir.file(std::string("a/") + f)),
+              testing::readText(dir.file(std::string("b/") + f)))
         << f;
   nlohmann::json a = readJson(dir.file("a/report.json")), b = readJson(dir.file("b/report.json"));
   for (const char* k : {"t_seconds", "stages"}) {
@@ -207,8 +216,9 @@ TEST(RunCommand, FabricateWritesTheFabricationFilesOfTheRun) {
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
   CommandResult r = run(mesh, dir.file("out"), "--edge-length 1.0 --fabricate --units m");
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  for (const char* f : {"out/quadmesh.obj", "out/report.json", "out/fab/assembly.step", "out/fab/schedule.csv",
-                        "out/fab/parts.json", "out/fab/sheets/panels_1.dxf"}) {
+  for (const char* f :
+       {"out/quadmesh.obj", "out/report.json", "out/fab/assembly.step", "out/fab/schedule.csv",
+        "out/fab/parts.json", "out/fab/sheets/panels_1.dxf"}) {
     SCOPED_TRACE(f);
     EXPECT_TRUE(std::filesystem::is_regular_file(dir.file(f)));
     EXPECT_GT(std::filesystem::file_size(dir.file(f)), 0u);
@@ -242,15 +252,32 @@ TEST(RunCommand, FabricateWithBadExportOptionsWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("out/fab")));
 }
 
+// A beam section larger than the beams (the free-form roof in metres at 1.5 m panels: a
+// 1.5 x 1.5 m section cannot be cut at the angled ends of its beams) is an impossible option:
+// exit code 2, one line naming the option, nothing written.
+TEST(RunCommand, FabricateWithASectionLargerThanTheBeamsIsBadInput) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "freeform-roof", 1500);
+  CommandResult r =
+      testing::runCommand(testing::cliPath() + " -q run '" + mesh + "' --out '" + dir.file("out") +
+                          "' --edge-length 1.5 --fabricate --units m "
+                          "--beam-section rect:1500x1500");
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--beam-section"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+}
+
 TEST(RunCommand, BadInputWritesNothing) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
   struct Case {
     std::string mesh, flags;
   };
-  for (const Case& c : {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"},
-                        Case{mesh, "--delta-s 0"}, Case{mesh, "--edge-length -2"},
-                        Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"}, Case{mesh, "--iterate -1"}}) {
+  for (const Case& c :
+       {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"}, Case{mesh, "--delta-s 0"},
+        Case{mesh, "--edge-length -2"}, Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"},
+        Case{mesh, "--iterate -1"}}) {
     SCOPED_TRACE(c.mesh + " " + c.flags);
     CommandResult r = run(c.mesh, dir.file("out"), c.flags);
     EXPECT_EQ(r.exitCode, 2) << r.err;
