@@ -6,23 +6,11 @@
 #include <unordered_map>
 
 #include "geometry/status.h"
+#include "geometry/union_find.h"
 
 namespace rotpatch {
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 Vec3 P(const TriMesh& m, int v) { return toEigen(m.point(OpenMesh::VertexHandle(v))); }
 

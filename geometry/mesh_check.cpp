@@ -7,19 +7,11 @@
 #include <queue>
 #include <unordered_map>
 
+#include "geometry/union_find.h"
+
 namespace rotpatch {
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
 
 uint64_t edgeKey(int a, int b) {
   if (a > b) std::swap(a, b);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "geometry/laplacian_smoothing.h"
+#include "geometry/union_find.h"
 
 namespace rotpatch {
 
@@ -33,24 +34,6 @@ std::vector<std::array<int, 2>> seamEdges(const QuadMesh& mesh) {
       out.push_back({e.first, e.second});
   return out;
 }
-
-namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
 
 Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
                              const std::vector<PatchGrid>& grids,

@@ -5,23 +5,11 @@
 #include <cmath>
 #include <numeric>
 
+#include "geometry/union_find.h"
+
 namespace rotpatch {
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 double pieceLength(const RotationalPatch& patch, int side, double t0, double t1, int samples) {
   double len = 0.0;
