@@ -268,6 +268,17 @@ TEST(RunCommand, FabricateWithASectionLargerThanTheBeamsIsBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
 
+// examples/inputs/ holds what the generators write (examples/inputs/README.md).
+TEST(RunCommand, ReadyInputsAreTheGeneratorsOutput) {
+  TempDir dir;
+  for (const std::string name : {"freeform-roof", "irregular-dome", "twisted-tower", "c1-canopy"}) {
+    SCOPED_TRACE(name);
+    const std::string ready =
+        std::string(ROTPATCH_SOURCE_DIR) + "/examples/inputs/" + name + ".obj";
+    EXPECT_EQ(testing::readText(exampleMesh(dir, name, 3000)), testing::readText(ready));
+  }
+}
+
 TEST(RunCommand, BadInputWritesNothing) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
