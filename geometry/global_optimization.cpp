@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <type_traits>
 
 #include "geometry/ceres_support.h"
 #include "geometry/closest_point.h"
@@ -152,7 +153,8 @@ struct FoldCost {
     patchFrame(c, a, sw, ctrl, s, ref.mirrored, plane, x, du, dv);
     cross3(du, dv, n);
     normalize3(n);
-    r[0] = sqrtW * (T(1) - (n[0] * targetNormal[0] + n[1] * targetNormal[1] + n[2] * targetNormal[2]));
+    r[0] =
+        sqrtW * (T(1) - (n[0] * targetNormal[0] + n[1] * targetNormal[1] + n[2] * targetNormal[2]));
     return true;
   }
 };
@@ -302,7 +304,8 @@ TargetSets makeTargetSets(const PatchAssembly& as) {
       F = as.target.faces;
     } else {
       F.resize(static_cast<Eigen::Index>(tg.faces.size()), 3);
-      for (size_t i = 0; i < tg.faces.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = as.target.faces.row(tg.faces[i]);
+      for (size_t i = 0; i < tg.faces.size(); ++i)
+        F.row(static_cast<Eigen::Index>(i)) = as.target.faces.row(tg.faces[i]);
     }
     ts.regions.emplace_back(as.target.vertices, F);
     std::array<Polyline, 4> sides;
@@ -354,7 +357,8 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
             PolylineHit hit = line.nearest(x);
             st.target = hit.point;
             if (hit.segment >= 0) {
-              Vec3 tau = (line.vertices().row(hit.segment + 1) - line.vertices().row(hit.segment)).transpose();
+              Vec3 tau = (line.vertices().row(hit.segment + 1) - line.vertices().row(hit.segment))
+                             .transpose();
               if (tau.norm() > 0) {
                 tau.normalize();
                 st.projector = Mat3::Identity() - tau * tau.transpose();
@@ -366,7 +370,8 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
           SurfaceHit hit = ts.regions[p].closest(x);
           st.target = hit.point;
           const Mat3 C = ts.regions[p].corners(hit.face);
-          const Vec3 faceNormal = (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
+          const Vec3 faceNormal =
+              (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
           // The normal of the distance: the face normal where the closest point is inside the
           // face, else the direction to it (an edge or a vertex).
           Vec3 d = x - st.target;
@@ -379,7 +384,8 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
         if (o.wf > 0 && st.normal.isZero() && !ts.regions[p].empty()) {
           const SurfaceHit hit = ts.regions[p].closest(x);
           const Mat3 C = ts.regions[p].corners(hit.face);
-          const Vec3 fn = (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
+          const Vec3 fn =
+              (C.row(1) - C.row(0)).transpose().cross((C.row(2) - C.row(0)).transpose());
           if (fn.norm() > 0) st.normal = fn.normalized();
         }
         if (boundary && !unitWeights) st.weight = o.boundaryWeight;
@@ -483,8 +489,8 @@ struct Builder {
       problem.AddResidualBlock(f, nullptr, V.c[qa].data(), V.a[qa].data(), &V.sweep[qa],
                                V.ctrl[qa].data());
     } else {
-      auto* f = new ceres::AutoDiffCostFunction<Cost, R, 3, 3, 1, 3 * M, 3, 3, 1, 3 * M>(
-          new Cost(cost));
+      auto* f =
+          new ceres::AutoDiffCostFunction<Cost, R, 3, 3, 1, 3 * M, 3, 3, 1, 3 * M>(new Cost(cost));
       problem.AddResidualBlock(f, nullptr, V.c[qa].data(), V.a[qa].data(), &V.sweep[qa],
                                V.ctrl[qa].data(), V.c[qb].data(), V.a[qb].data(), &V.sweep[qb],
                                V.ctrl[qb].data());
@@ -534,7 +540,8 @@ struct Builder {
           E.Ec += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         } else {
           problem->AddResidualBlock(
-              new ceres::AutoDiffCostFunction<CloseCost<M>, 3, 3, 3, 1, 3 * M>(new CloseCost<M>(cost)),
+              new ceres::AutoDiffCostFunction<CloseCost<M>, 3, 3, 3, 1, 3 * M>(
+                  new CloseCost<M>(cost)),
               nullptr, V.c[q].data(), V.a[q].data(), &V.sweep[q], V.ctrl[q].data());
         }
       }
@@ -567,8 +574,9 @@ struct Builder {
         AxisGaugeCost gc;
         gc.c0 = Vec3(V.c[q][0], V.c[q][1], V.c[q][2]);
         gc.sqrtW = 1e-3;
-        problem->AddResidualBlock(new ceres::AutoDiffCostFunction<AxisGaugeCost, 1, 3, 3>(new AxisGaugeCost(gc)),
-                                  nullptr, V.c[q].data(), V.a[q].data());
+        problem->AddResidualBlock(
+            new ceres::AutoDiffCostFunction<AxisGaugeCost, 1, 3, 3>(new AxisGaugeCost(gc)), nullptr,
+            V.c[q].data(), V.a[q].data());
       }
       if (q == p) {
         PlanarCost<M> pc;
@@ -579,7 +587,8 @@ struct Builder {
           for (double x : r) E.Ep += x * x;
         } else if (o.planar) {
           problem->AddResidualBlock(
-              new ceres::AutoDiffCostFunction<PlanarCost<M>, M - 1, 3, 3, 3 * M>(new PlanarCost<M>(pc)),
+              new ceres::AutoDiffCostFunction<PlanarCost<M>, M - 1, 3, 3, 3 * M>(
+                  new PlanarCost<M>(pc)),
               nullptr, V.c[q].data(), V.a[q].data(), V.ctrl[q].data());
         }
       }
@@ -613,14 +622,17 @@ struct Builder {
         ec.plane = plane;
         ec.eps = o.gapEpsilon;
         ec.sqrtWt = w(o.wt);
-        if (eval) E.Et += evalPair<EndCost<M>, 3>(V, ec, ct.a.patch, ct.b.patch);
-        else addPair<EndCost<M>, 3>(*problem, V, ec, ct.a.patch, ct.b.patch);
+        if (eval)
+          E.Et += evalPair<EndCost<M>, 3>(V, ec, ct.a.patch, ct.b.patch);
+        else
+          addPair<EndCost<M>, 3>(*problem, V, ec, ct.a.patch, ct.b.patch);
       }
     }
     return E;
   }
 
-  Result<int> solve(Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
+  Result<int> solve(Variables& V,
+                    const std::vector<std::vector<PatchSampleTarget>>& targets) const {
     ensureCeresLogging();
     ceres::Problem::Options po;
     ceres::Problem problem(po);
@@ -655,12 +667,14 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
   applySymmetry(as);
   rep.gapBefore = largestGap(as);
   Builder<M> builder(as, o);
-  const double diag = (as.target.vertices.colwise().maxCoeff() - as.target.vertices.colwise().minCoeff()).norm();
+  const double diag =
+      (as.target.vertices.colwise().maxCoeff() - as.target.vertices.colwise().minCoeff()).norm();
   auto samplePoints = [&]() {
     std::vector<Vec3> pts;
     for (const auto& p : as.patches)
       for (int j = 0; j <= o.nv; ++j)
-        for (int i = 0; i <= o.nu; ++i) pts.push_back(p.point(static_cast<double>(i) / o.nu, static_cast<double>(j) / o.nv));
+        for (int i = 0; i <= o.nu; ++i)
+          pts.push_back(p.point(static_cast<double>(i) / o.nu, static_cast<double>(j) / o.nv));
     return pts;
   };
   const TargetSets sets = makeTargetSets(as);
@@ -678,7 +692,8 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
     writeBack(V, as);
     const std::vector<Vec3> after = samplePoints();
     double moved = 0.0;
-    for (size_t i = 0; i < after.size(); ++i) moved = std::max(moved, (after[i] - before[i]).norm());
+    for (size_t i = 0; i < after.size(); ++i)
+      moved = std::max(moved, (after[i] - before[i]).norm());
     if (moved <= o.outerTolerance * diag) break;
   }
   if (o.planar) makeProfilesPlanar(as);
@@ -695,6 +710,24 @@ AssemblyEnergies energiesM(const PatchAssembly& as, const GlobalOptimizationOpti
   return builder.run(nullptr, V, closenessTargets(as, makeTargetSets(as), o, true));
 }
 
+/// Calls f with std::integral_constant<int, M> for the profile's control-point count m (4 to 8;
+/// checkAssembly bounds it), so that the residuals have fixed sizes.
+template <class F>
+auto withProfileSize(int m, F&& f) {
+  switch (m) {
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 5:
+      return f(std::integral_constant<int, 5>{});
+    case 6:
+      return f(std::integral_constant<int, 6>{});
+    case 7:
+      return f(std::integral_constant<int, 7>{});
+    default:
+      return f(std::integral_constant<int, 8>{});
+  }
+}
+
 Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o, int& m) {
   if (as.numPatches() == 0) return Status::invalidInput("global optimisation: no patches");
   if (static_cast<int>(as.targets.size()) != as.numPatches())
@@ -707,7 +740,8 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
     return Status::invalidInput("global optimisation: profiles need 4 to 8 control points");
   if (o.nu < 1 || o.nv < 1 || o.ns < 1 || o.outerIterations < 0 || o.maxSolverIterations < 1 ||
       !(o.outerTolerance >= 0))
-    return Status::invalidInput("global optimisation: sample counts and iterations must be positive");
+    return Status::invalidInput(
+        "global optimisation: sample counts and iterations must be positive");
   for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.boundaryWeight})
     if (!(w >= 0) || !std::isfinite(w))
       return Status::invalidInput("global optimisation: weights must be finite and non-negative");
@@ -759,35 +793,13 @@ Result<GlobalOptimizationReport> optimizeAssembly(PatchAssembly& as,
   int m = 0;
   ROTPATCH_RETURN_IF_ERROR(checkAssembly(as, o, m));
   for (auto& p : as.patches) p = withZeroStartAngle(p);
-  switch (m) {
-    case 4:
-      return optimizeM<4>(as, o);
-    case 5:
-      return optimizeM<5>(as, o);
-    case 6:
-      return optimizeM<6>(as, o);
-    case 7:
-      return optimizeM<7>(as, o);
-    default:
-      return optimizeM<8>(as, o);
-  }
+  return withProfileSize(m, [&](auto M) { return optimizeM<decltype(M)::value>(as, o); });
 }
 
 AssemblyEnergies assemblyEnergies(const PatchAssembly& as, const GlobalOptimizationOptions& o) {
   int m = 0;
   if (!checkAssembly(as, o, m)) return {};
-  switch (m) {
-    case 4:
-      return energiesM<4>(as, o);
-    case 5:
-      return energiesM<5>(as, o);
-    case 6:
-      return energiesM<6>(as, o);
-    case 7:
-      return energiesM<7>(as, o);
-    default:
-      return energiesM<8>(as, o);
-  }
+  return withProfileSize(m, [&](auto M) { return energiesM<decltype(M)::value>(as, o); });
 }
 
 }  // namespace rotpatch
