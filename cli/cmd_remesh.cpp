@@ -8,7 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "geometry/input_surface.h"
+#include "geometry/cad/load_surface.h"
 #include "geometry/mesh_io.h"
 #include "geometry/remesh.h"
 
@@ -29,7 +29,9 @@ void registerRemesh(CLI::App& app) {
       "Remesh the surface isotropically (CGAL), keeping its boundary, as the pipeline does before "
       "the field stage, and report the Hausdorff distance to the input. The output is in the "
       "input's units.");
-  cmd->add_option("mesh", opts->mesh, "Input surface (OBJ, PLY, OFF or STL)")->required();
+  cmd->add_option("mesh", opts->mesh,
+                  "Input surface: a mesh (OBJ, PLY, OFF, STL) or a CAD surface (STEP, IGES)")
+      ->required();
   cmd->add_option("--out", opts->out, "Output OBJ file")->required();
   cmd->add_option("--edge-length", opts->edgeLength,
                   "Target edge length in the input's units (default: from --triangles)");
@@ -52,7 +54,7 @@ void registerRemesh(CLI::App& app) {
     }
     SurfaceCheckOptions check;
     check.largestComponent = opts->largest;
-    auto in = loadInputSurface(file, check);
+    auto in = loadSurface(file, check);
     if (!in) {
       exitCode() = reportFailure(in.status());
       return;

@@ -8,7 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "geometry/input_surface.h"
+#include "geometry/cad/load_surface.h"
 #include "geometry/layout_io.h"
 #include "geometry/remesh.h"
 #include "geometry/segmentation.h"
@@ -34,17 +34,23 @@ void registerSegment(CLI::App& app) {
       "delta_b is at most eps-s, then simplified. Writes DIR/layout.json, DIR/layout.obj (the "
       "remeshed surface split along the paths, faces grouped by patch) and DIR/field.obj, in the "
       "input's units. Exit code 1 (files written) if some patch stays above eps-s.");
-  cmd->add_option("mesh", opts->mesh, "Input surface (OBJ, PLY, OFF or STL)")->required();
+  cmd->add_option("mesh", opts->mesh,
+                  "Input surface: a mesh (OBJ, PLY, OFF, STL) or a CAD surface (STEP, IGES)")
+      ->required();
   cmd->add_option("--out", opts->out, "Output directory (created)")->required();
-  cmd->add_option("--eps-s", opts->epsS,
-                  "epsilon_s: the largest delta_b of a patch, a mean squared distance in normalised "
-                  "units (longest bounding-box edge 1); 0.0025 is an RMS distance of 5% of the "
-                  "model size")
+  cmd->add_option(
+         "--eps-s", opts->epsS,
+         "epsilon_s: the largest delta_b of a patch, a mean squared distance in normalised "
+         "units (longest bounding-box edge 1); 0.0025 is an RMS distance of 5% of the "
+         "model size")
       ->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "Seed of the face sample and the path sources")->capture_default_str();
-  cmd->add_option("--threads", opts->threads, "Threads (0: all cores); the result does not depend on it")
+  cmd->add_option("--seed", opts->seed, "Seed of the face sample and the path sources")
       ->capture_default_str();
-  cmd->add_option("--triangles", opts->triangles, "About how many triangles the surface is remeshed to")
+  cmd->add_option("--threads", opts->threads,
+                  "Threads (0: all cores); the result does not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--triangles", opts->triangles,
+                  "About how many triangles the surface is remeshed to")
       ->capture_default_str();
   cmd->add_flag("--largest-component", opts->largest,
                 "Keep the largest connected component instead of rejecting several");
@@ -65,7 +71,7 @@ void registerSegment(CLI::App& app) {
     }
     SurfaceCheckOptions check;
     check.largestComponent = opts->largest;
-    auto in = loadInputSurface(file, check);
+    auto in = loadSurface(file, check);
     if (!in) {
       exitCode() = reportFailure(in.status());
       return;
@@ -87,7 +93,8 @@ void registerSegment(CLI::App& app) {
     SegmentStats stats;
     auto layout = segment(mesh, so, &stats);
     if (!layout) {
-      exitCode() = reportFailure(Status(layout.status().code(), file + ": " + layout.status().message()));
+      exitCode() =
+          reportFailure(Status(layout.status().code(), file + ": " + layout.status().message()));
       return;
     }
     st = writeLayoutFiles(opts->out, *layout, in->transform);
@@ -97,9 +104,11 @@ void registerSegment(CLI::App& app) {
     }
     double largest = 0;
     for (const auto& p : layout->patches) largest = std::max(largest, p.deltaB);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "n_p " << layout->patches.size() << ", largest delta_b " << largest << " (eps_s " << opts->epsS
-              << "), " << mesh.n_faces() << " triangles, " << seconds << " s" << std::endl;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "n_p " << layout->patches.size() << ", largest delta_b " << largest << " (eps_s "
+              << opts->epsS << "), " << mesh.n_faces() << " triangles, " << seconds << " s"
+              << std::endl;
     if (!globalOptions().quiet) std::cerr << "rotpatch: " << layout->message << std::endl;
     exitCode() = layout->converged ? kExitOk : kExitFailure;
   });
