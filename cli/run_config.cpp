@@ -392,6 +392,10 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("post_processing.merge_tolerance", "impl.",
                    "merged vertices closer than this (of the diagonal) are a closed seam",
                    REF(double, pipeline.post.mergeTolerance), 0, 1, false));
+  v.push_back(real("post_processing.closeness", "impl.",
+                   "lambda: pull of the transition region to the input; smooth over about "
+                   "pi lambda^(-1/12) rings, the input beyond (0: the paper's plain smoothing)",
+                   REF(double, pipeline.post.closeness), 0, kInf, false));
   // ---------------------------------------------------------------------------- options
   v.push_back(boolean("options.preserve_boundary", "4.1",
                       "keep the boundary: larger closeness weights on it, its vertices fixed",

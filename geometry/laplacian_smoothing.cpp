@@ -1,5 +1,7 @@
 #include "geometry/laplacian_smoothing.h"
 
+#include <algorithm>
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
@@ -14,17 +16,26 @@ Vec3 umbrella(const std::vector<std::vector<int>>& neighbours, const MatX3& X, i
   return m / static_cast<double>(nb.size()) - X.row(v).transpose();
 }
 
-Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
-                        const std::vector<bool>& free, MatX3& X) {
-  using SpMat = Eigen::SparseMatrix<double>;
-  const int n = static_cast<int>(X.rows());
-  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
-                  "one neighbour list and one flag per vertex");
-  std::vector<int> freeIndex(n, -1);
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+// The rows of L^3 X = 0 of the free vertices, split into free columns (A, over the free vertices
+// in order) and the fixed columns' contribution (b).
+struct FreeSystem {
+  std::vector<int> freeIndex;
   int nf = 0;
+  SpMat A;
+  Eigen::MatrixXd b;
+};
+
+FreeSystem freeSystem(const std::vector<std::vector<int>>& neighbours,
+                      const std::vector<bool>& free, const MatX3& X) {
+  const int n = static_cast<int>(X.rows());
+  FreeSystem s;
+  s.freeIndex.assign(n, -1);
   for (int v = 0; v < n; ++v)
-    if (free[v]) freeIndex[v] = nf++;
-  if (nf == 0) return Status::ok();
+    if (free[v]) s.freeIndex[v] = s.nf++;
   std::vector<Eigen::Triplet<double>> trip;
   for (int v = 0; v < n; ++v) {
     const auto& nb = neighbours[v];
@@ -35,22 +46,44 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
   SpMat L(n, n);
   L.setFromTriplets(trip.begin(), trip.end());
   SpMat L3 = L * L * L;
-  // Split L3's free rows into free and fixed columns.
   SpMat L3r = L3.transpose();  // column v holds row v of L3
   std::vector<Eigen::Triplet<double>> ta;
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(nf, 3);
+  s.b = Eigen::MatrixXd::Zero(s.nf, 3);
   for (int v = 0; v < n; ++v) {
     if (!free[v]) continue;
-    const int r = freeIndex[v];
+    const int r = s.freeIndex[v];
     for (SpMat::InnerIterator it(L3r, v); it; ++it) {
       const int c = static_cast<int>(it.row());
-      if (free[c]) ta.emplace_back(r, freeIndex[c], it.value());
-      else b.row(r) -= it.value() * X.row(c);
+      if (free[c]) ta.emplace_back(r, s.freeIndex[c], it.value());
+      else s.b.row(r) -= it.value() * X.row(c);
     }
   }
-  SpMat A(nf, nf);
-  A.setFromTriplets(ta.begin(), ta.end());
-  A.makeCompressed();
+  s.A = SpMat(s.nf, s.nf);
+  s.A.setFromTriplets(ta.begin(), ta.end());
+  s.A.makeCompressed();
+  return s;
+}
+
+double largestDiagonal(const SpMat& M) {
+  double scale = 0.0;
+  for (int k = 0; k < M.outerSize(); ++k)
+    for (SpMat::InnerIterator it(M, k); it; ++it)
+      if (it.row() == it.col()) scale = std::max(scale, it.value());
+  return scale;
+}
+
+}  // namespace
+
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X) {
+  const int n = static_cast<int>(X.rows());
+  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
+                  "one neighbour list and one flag per vertex");
+  FreeSystem s = freeSystem(neighbours, free, X);
+  const int nf = s.nf;
+  if (nf == 0) return Status::ok();
+  const SpMat& A = s.A;
+  const Eigen::MatrixXd& b = s.b;
   Eigen::MatrixXd sol;
   bool ok = false;
   {
@@ -69,13 +102,9 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
     // solution closest to the current positions.
     Eigen::MatrixXd x0(nf, 3);
     for (int v = 0; v < n; ++v)
-      if (free[v]) x0.row(freeIndex[v]) = X.row(v);
+      if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
     SpMat AtA = A.transpose() * A;
-    double scale = 0.0;
-    for (int k = 0; k < AtA.outerSize(); ++k)
-      for (SpMat::InnerIterator it(AtA, k); it; ++it)
-        if (it.row() == it.col()) scale = std::max(scale, it.value());
-    const double mu = 1e-10 * std::max(scale, 1e-300);
+    const double mu = 1e-10 * std::max(largestDiagonal(AtA), 1e-300);
     SpMat I(nf, nf);
     I.setIdentity();
     SpMat M = AtA + mu * I;
@@ -87,7 +116,43 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
       return Status::notConverged("third-order smoothing: the linear system could not be solved");
   }
   for (int v = 0; v < n; ++v)
-    if (free[v]) X.row(v) = sol.row(freeIndex[v]);
+    if (free[v]) X.row(v) = sol.row(s.freeIndex[v]);
+  return Status::ok();
+}
+
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X,
+                        const SmoothingCloseness& closeness) {
+  if (!(closeness.lambda > 0) || !closeness.closest || closeness.rounds < 1)
+    return smoothThirdOrder(neighbours, free, X);
+  const int n = static_cast<int>(X.rows());
+  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
+                  "one neighbour list and one flag per vertex");
+  // The plain solution x0 first (accurate: LU on L^3 itself), then the displacement d from it:
+  // min |A d|^2 + lambda |x0 + d - c|^2, i.e. (A^T A + lambda I) d = lambda (c - x0), whose
+  // right-hand side is as small as the pull, so the squared condition of the normal equations
+  // costs no accuracy where the design and the plain fill agree.
+  ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(neighbours, free, X));
+  FreeSystem s = freeSystem(neighbours, free, X);
+  if (s.nf == 0) return Status::ok();
+  SpMat I(s.nf, s.nf);
+  I.setIdentity();
+  SpMat M = SpMat(s.A.transpose() * s.A) + closeness.lambda * I;
+  Eigen::SimplicialLDLT<SpMat> ldlt(M);
+  if (ldlt.info() != Eigen::Success)
+    return Status::notConverged("third-order smoothing: the linear system could not be solved");
+  Eigen::MatrixXd x0(s.nf, 3), c(s.nf, 3);
+  for (int v = 0; v < n; ++v)
+    if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
+  for (int round = 0; round < closeness.rounds; ++round) {
+    for (int v = 0; v < n; ++v)
+      if (free[v]) c.row(s.freeIndex[v]) = closeness.closest(X.row(v).transpose()).transpose();
+    const Eigen::MatrixXd d = ldlt.solve(closeness.lambda * (c - x0));
+    if (ldlt.info() != Eigen::Success || !d.allFinite())
+      return Status::notConverged("third-order smoothing: the linear system could not be solved");
+    for (int v = 0; v < n; ++v)
+      if (free[v]) X.row(v) = x0.row(s.freeIndex[v]) + d.row(s.freeIndex[v]);
+  }
   return Status::ok();
 }
 

@@ -121,6 +121,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   Eigen::AlignedBox3d box;
   for (auto v : input.mesh.vertices()) box.extend(toEigen(input.mesh.point(v)));
   const double diag = box.diagonal().norm();
+  const TriangleSet inputSet(input.mesh);
+  po.closest = [&inputSet](const Vec3& x) { return inputSet.closest(x).point; };
   double totalOptimization = 0, totalTess = 0, totalPost = 0;
   Progress* progress = options.progress;
   const double rounds = options.iterate + 1.0;
@@ -174,7 +176,6 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   st.Ec = res.optimization.final.Ec;
   st.Eg = res.optimization.final.Eg;
   st.En = res.optimization.final.En;
-  const TriangleSet inputSet(input.mesh);
   deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   addStage(stages, "statistics", sw.lap());

@@ -265,11 +265,21 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     for (int v : init) setFree(v);
   }
   std::vector<bool> freeFlags(nv);
+  SmoothingCloseness closeness{options.closest, options.closeness, options.closenessRounds};
+  if (as.symmetry.enabled && options.closest) {
+    // The mean of the design's closest point and its mirror image's: mirror-equivariant, so the
+    // smoothing keeps the mesh symmetric on a design that is symmetric only to its tolerance.
+    const Vec3 o = as.symmetry.planePoint, nrm = as.symmetry.planeNormal.normalized();
+    auto reflect = [o, nrm](const Vec3& x) { return Vec3(x - 2.0 * (x - o).dot(nrm) * nrm); };
+    closeness.closest = [reflect, f = options.closest](const Vec3& x) {
+      return Vec3(0.5 * (f(x) + reflect(f(reflect(x)))));
+    };
+  }
   for (int it = 0;; ++it) {
     options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, options.maxIterations)));
     ROTPATCH_RETURN_IF_ERROR(options.progress.check());
     for (int v = 0; v < nv; ++v) freeFlags[v] = qm.vertexFree[v] != 0;
-    ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(umbrellaNb, freeFlags, qm.vertices));
+    ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(umbrellaNb, freeFlags, qm.vertices, closeness));
     qm.iterations = it;
     std::vector<int> grow;
     for (int v = 0; v < nv; ++v) {

@@ -5,6 +5,7 @@
 // transition face.
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "geometry/patch_assembly.h"
@@ -36,6 +37,18 @@ struct PostProcessOptions {
   /// diagonal) is a closed seam: it stays fixed unless it fails the delta_s test, so that
   /// exactly fitting patches (the C1 family, Section 4.2) need no transition region.
   double mergeTolerance = 1e-11;
+  /// Closeness of the transition region to the design (an addition to the paper): lambda of
+  /// SmoothingCloseness (geometry/laplacian_smoothing.h); the smoothing keeps the transition
+  /// smooth over about k_c = pi lambda^(-1/12) rings and follows the design beyond. 0 is the
+  /// paper's plain smoothing, whose fill of a wide region ignores the design (measured on the
+  /// wave roof at eps_s 1e-5: the boundary of a 20-ring transition bulged 10% of the diagonal
+  /// out of the surface; 1e-7, k_c about 12 rings, brought it back to the patches' own deviation
+  /// without changing n_t by more than 1%). Used only with `closest`.
+  double closeness = 1e-7;
+  /// The design's closest point, normalised units (the pipeline sets the input surface).
+  std::function<Vec3(const Vec3&)> closest;
+  /// Closest-point updates per smoothing solve.
+  int closenessRounds = 3;
   /// Reports the growth rounds; once cancelled, postProcess returns Status::interrupted after
   /// the current smoothing solve.
   ProgressRange progress;

@@ -162,5 +162,122 @@ TEST(LaplacianSmoothing, ThirdOrderSmoothingRestoresAPlane) {
     for (int i = 0; i < n; ++i) EXPECT_NEAR(X(id(i, j), 2), 0.3 * i - 0.2 * j, 1e-9) << i << "," << j;
 }
 
+// A grid on a cylinder of radius R (angle step a, height step h) with the uniform umbrellas of
+// the post-processing: the two boundary neighbours on the boundary.
+struct CylinderGrid {
+  int n = 24;
+  double R = 5.0, a = 0.1, h = 0.5;
+  MatX3 X;
+  std::vector<std::vector<int>> nb;
+  int id(int i, int j) const { return j * n + i; }
+  CylinderGrid() {
+    X.resize(n * n, 3);
+    nb.resize(n * n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        X.row(id(i, j)) << R * std::cos(a * i), R * std::sin(a * i), h * j;
+        const bool boundary = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+        auto add = [&](int ii, int jj) {
+          if (ii < 0 || jj < 0 || ii >= n || jj >= n) return;
+          const bool nbBoundary = ii == 0 || jj == 0 || ii == n - 1 || jj == n - 1;
+          if (!boundary || nbBoundary) nb[id(i, j)].push_back(id(ii, jj));
+        };
+        add(i - 1, j);
+        add(i + 1, j);
+        add(i, j - 1);
+        add(i, j + 1);
+      }
+  }
+  Vec3 closest(const Vec3& p) const {
+    Vec3 q(p.x(), p.y(), 0.0);
+    if (q.norm() == 0) q = Vec3::UnitX();
+    return R * q.normalized() + Vec3(0, 0, p.z());
+  }
+  double largestDeviation() const {
+    double d = 0;
+    for (int v = 0; v < X.rows(); ++v) d = std::max(d, (X.row(v).transpose() - closest(X.row(v).transpose())).norm());
+    return d;
+  }
+};
+
+// With the closeness of SmoothingCloseness an affine design is still reproduced exactly (both
+// terms vanish on the plane), for any weight.
+TEST(LaplacianSmoothing, ClosenessKeepsAPlaneExact) {
+  const int n = 20;
+  MatX3 X(n * n, 3);
+  std::vector<std::vector<int>> nb(n * n);
+  std::vector<bool> free(n * n, false);
+  auto id = [&](int i, int j) { return j * n + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      X.row(id(i, j)) << i, j, 0.3 * i - 0.2 * j;
+      if (i > 0) nb[id(i, j)].push_back(id(i - 1, j));
+      if (i + 1 < n) nb[id(i, j)].push_back(id(i + 1, j));
+      if (j > 0) nb[id(i, j)].push_back(id(i, j - 1));
+      if (j + 1 < n) nb[id(i, j)].push_back(id(i, j + 1));
+      if (i >= 6 && i < 14 && j >= 6 && j < 14) {
+        free[id(i, j)] = true;
+        X(id(i, j), 2) += 0.5 * std::sin(i * j);
+      }
+    }
+  const Vec3 normal = Vec3(0.3, -0.2, -1.0).normalized();
+  SmoothingCloseness c;
+  c.closest = [&](const Vec3& p) { return Vec3(p - p.dot(normal) * normal); };
+  for (double lambda : {1e-7, 1e-3, 1.0}) {
+    SCOPED_TRACE(lambda);
+    MatX3 Y = X;
+    c.lambda = lambda;
+    ASSERT_TRUE(smoothThirdOrder(nb, free, Y, c).isOk());
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) EXPECT_NEAR(Y(id(i, j), 2), 0.3 * i - 0.2 * j, 1e-9) << i << "," << j;
+  }
+}
+
+// A wide free region reaching the boundary of a cylinder grid: the plain fill ignores the
+// cylinder; the closeness pulls it back, the more the larger lambda, and a larger lambda costs
+// smoothness (a larger L^3 residual at the free vertices).
+TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
+  CylinderGrid g;
+  std::vector<bool> free(g.n * g.n, false);
+  for (int j = 0; j < 14; ++j)
+    for (int i = 4; i < 20; ++i) {
+      free[g.id(i, j)] = true;
+      g.X.row(g.id(i, j)) *= 1.0 + 0.05 * std::sin(0.7 * i + 1.3 * j);  // noise
+    }
+  const MatX3 start = g.X;
+  std::vector<double> deviation, residual;
+  for (double lambda : {0.0, 1e-7, 1e-5, 1e-3}) {
+    g.X = start;
+    SmoothingCloseness c;
+    c.closest = [&](const Vec3& p) { return g.closest(p); };
+    c.lambda = lambda;
+    c.rounds = 5;
+    ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X, c).isOk());
+    deviation.push_back(g.largestDeviation());
+    // (L^3 X)_v: three umbrellas.
+    MatX3 U = g.X;
+    for (int k = 0; k < 3; ++k) {
+      MatX3 next(U.rows(), 3);
+      for (int v = 0; v < U.rows(); ++v) next.row(v) = umbrella(g.nb, U, v).transpose();
+      U = next;
+    }
+    double r = 0;
+    for (int v = 0; v < U.rows(); ++v)
+      if (free[v]) r = std::max(r, U.row(v).norm());
+    residual.push_back(r);
+  }
+  SCOPED_TRACE(::testing::Message() << "deviations " << deviation[0] << " " << deviation[1] << " "
+                                    << deviation[2] << " " << deviation[3] << ", L^3 residuals "
+                                    << residual[0] << " " << residual[1] << " " << residual[2]
+                                    << " " << residual[3]);
+  // The noise (5% of R) is gone in every case: the fill is smooth at the scale of a few rings.
+  for (double d : deviation) EXPECT_LT(d, 0.05 * g.R);
+  EXPECT_LT(deviation[1], deviation[0]);
+  EXPECT_LT(deviation[2], deviation[1]);
+  EXPECT_LT(deviation[3], deviation[2]);
+  EXPECT_LT(residual[1], residual[2]);
+  EXPECT_LT(residual[2], residual[3]);
+}
+
 }  // namespace
 }  // namespace rotpatch
