@@ -8,6 +8,9 @@
 
 namespace rotpatch {
 
+// Faces per corner above which a patch that cannot be split into quads is not "too small".
+constexpr int kRoomyFacesPerCorner = 64;
+
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
@@ -130,7 +133,10 @@ PatchAssessment PatchAssessor::compute(const std::vector<int>& edgeCut, const La
   auto plans = planQuadSubdivision(mesh_, edgeCut, topo, {id}, singular_, options_.virtualSplit, &failures);
   if (plans.empty()) {
     a.why = failures.empty() ? "cannot be split into quads" : failures[0];
-    a.tooSmall = p.corners.size() >= 3;  // a disk with enough corners but no room for spokes
+    // A disk with enough corners but no room for spokes; a large one (many faces per corner, as
+    // the pieces of a band's second cut with a ragged boundary) is left to later paths instead.
+    a.tooSmall = p.corners.size() >= 3 &&
+                 p.faces.size() < static_cast<size_t>(kRoomyFacesPerCorner) * p.corners.size();
     return a;
   }
   std::vector<std::array<std::vector<int>, 4>> meshSides;

@@ -178,6 +178,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   st.En = res.optimization.final.En;
   deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
+  st.transitionRounds = res.mesh.iterations;
+  st.transitionConverged = res.mesh.converged;
   addStage(stages, "statistics", sw.lap());
   reportProgress(progress, "statistics", 1.0);
   st.stages = std::move(stages);

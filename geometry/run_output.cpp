@@ -120,6 +120,9 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["rms_deviation"] = s.rmsDeviation;
   j["max_deviation"] = s.maxDeviation;
   j["max_kink_deg"] = s.maxKinkDeg;
+  j["largest_gap"] = s.largestGap;
+  j["transition_rounds"] = s.transitionRounds;
+  j["transition_converged"] = s.transitionConverged;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, sec] : s.stages) stages[name] = sec;
   j["stages"] = stages;

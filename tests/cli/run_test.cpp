@@ -79,14 +79,18 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   for (const char* f :
        {"quadmesh.obj", "patches.json", "patches_tessellated.obj", "layout.json", "report.json"})
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
-  // report.json: exactly the listed keys.
+  // report.json: exactly the listed keys (the and the documented additions).
   nlohmann::json rep = readJson(dir.file("out/report.json"));
   std::set<std::string> keys;
   for (auto it = rep.begin(); it != rep.end(); ++it) keys.insert(it.key());
   EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
                                          "t_seconds", "rms_deviation", "max_deviation",
-                                         "max_kink_deg", "stages"}));
+                                         "max_kink_deg", "largest_gap", "transition_rounds",
+                                         "transition_converged", "stages"}));
   EXPECT_TRUE(rep["stages"].is_object());
+  EXPECT_TRUE(rep["transition_converged"].is_boolean());
+  EXPECT_GE(rep["transition_rounds"].get<int>(), 0);
+  EXPECT_GE(rep["largest_gap"].get<double>(), 0.0);
   EXPECT_GT(rep["stages"].size(), 5u);
   // Recount from quadmesh.obj.
   PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));

@@ -6,6 +6,9 @@
 #include <set>
 
 #include "geometry/closest_point.h"
+#include "geometry/input_surface.h"
+#include "geometry/remesh.h"
+#include "tests/support/test_support.h"
 #include "tests/geometry/seg_fixtures.h"
 
 namespace rotpatch {
@@ -130,6 +133,26 @@ TEST(Segmentation, FreeFormSurfacesGiveQuadLayoutsWithinEps) {
     EXPECT_TRUE(layout->converged) << layout->message;
     for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, eps) << "patch " << p.id;
   }
+}
+
+// A shell with a hole and a ragged boundary of cusps (../shared, skipped without it), remeshed
+// as the pipeline does: the hole's band is cut once, then its pieces (large disks with 12-20
+// corners that cannot yet be split into quads) must be left to later paths rather than count as
+// too small to cut; it used to end with "3 patch(es) are not disks".
+TEST(Segmentation, ShellWithAHoleAndCuspsGivesAQuadLayout) {
+  const std::string shared = testing::sharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  auto input = loadInputSurface(shared + "/data/meshes/dos__free_negshell_marc_anet.obj");
+  ASSERT_TRUE(input.isOk()) << input.status().message();
+  TriMesh mesh = input->mesh;
+  ASSERT_TRUE(remesh(mesh).isOk());
+  const double eps = 0.0025;
+  auto layout = segment(mesh, testOptions(eps));
+  ASSERT_TRUE(layout.isOk()) << layout.status().message();
+  expectValidLayout(*layout);
+  EXPECT_TRUE(layout->converged) << layout->message;
+  EXPECT_GE(layout->patches.size(), 2u);
+  for (const auto& p : layout->patches) EXPECT_LE(p.deltaB, eps) << "patch " << p.id;
 }
 
 // A C1 assembly of three rotational patches (paper Section 4.2) at an eps_s small enough that no
