@@ -158,9 +158,13 @@ int main(int argc, char** argv) {
   std::printf("  stages (median): STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n",
               median(stepT), median(dxfT), median(viewT), median(schedT));
   std::printf(
-      "  STEP: %d prototypes, %d instances; assembly.step %.2f MB (target < 20 MB), "
-      "step/ %.2f MB\n",
-      last.stepPrototypes, last.stepInstances, fs::file_size(fab / "assembly.step") / 1e6,
+      "  STEP: %d prototypes, %d parts (%d in %d instances of %d patch columns, %d directly in "
+      "the structure, %d rows rejected by the placement check, largest deviation %.2g mm); "
+      "assembly.step %.2f MB (target < 20 MB), step/ %.2f MB\n",
+      last.stepPrototypes, last.stepInstances, last.stepColumns.nestedParts,
+      last.stepColumns.subAssemblyInstances, last.stepColumns.subAssemblies,
+      last.stepColumns.flatParts, last.stepColumns.rejectedRows,
+      last.stepColumns.largestDeviationMm, fs::file_size(fab / "assembly.step") / 1e6,
       directoryBytes(fab / "step") / 1e6);
   std::printf(
       "  sheets: %d of %.0f x %.0f mm, yield %.1f %%, %zu unplaced; sheets/ %.2f MB; "

@@ -17,6 +17,7 @@ add_library(rotpatch_exporters
   sheet_preview.cpp
   sweep_report.cpp
   step_assembly.cpp
+  step_columns.cpp
   step_parts.cpp
   step_writer.cpp
   ${ROTPATCH_GENERATED_DIR}/three_js.cpp

@@ -115,8 +115,10 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
       paths.push_back(staging.path(rel));
       report.files.push_back(rel);
     }
+    auto tree = columnAssemblyTree(model, parts.value(), options.stepColumns, &report.stepColumns);
+    if (!tree) return tree.status();
     ROTPATCH_RETURN_IF_ERROR(writeStepFiles(parts->prototypes, paths, staging.path("assembly.step"),
-                                            "rotpatch structure", parts->instances,
+                                            "rotpatch structure", tree.value(),
                                             options.stepOptions));
     report.files.push_back("assembly.step");
     report.stepPrototypes = static_cast<int>(parts->prototypes.size());

@@ -11,6 +11,7 @@
 #include "exporters/cutting_sheets.h"
 #include "exporters/gltf_view.h"
 #include "exporters/schedule.h"
+#include "exporters/step_columns.h"
 #include "exporters/step_writer.h"
 #include "fabrication/fabricate.h"
 #include "fabrication/structure.h"
@@ -19,12 +20,13 @@ namespace rotpatch {
 
 /// Which outputs and how. With neither `step` nor `dxf` asked for, everything is written.
 struct ExportOptions {
-  bool step = true;            ///< step/<class>.step and assembly.step (--step)
-  bool dxf = true;             ///< sheets/*.dxf (--dxf)
-  bool view = true;            ///< assembly.glb
-  bool schedules = true;       ///< schedule.csv, schedule.json, schedule.md
-  CuttingSheetOptions sheets;  ///< --sheet, --spacing, --material, --thickness
-  StepOptions stepOptions;     ///< --ap242, --beam-section, --panel-thickness
+  bool step = true;               ///< step/<class>.step and assembly.step (--step)
+  bool dxf = true;                ///< sheets/*.dxf (--dxf)
+  bool view = true;               ///< assembly.glb
+  bool schedules = true;          ///< schedule.csv, schedule.json, schedule.md
+  CuttingSheetOptions sheets;     ///< --sheet, --spacing, --material, --thickness
+  StepOptions stepOptions;        ///< --ap242, --beam-section, --panel-thickness
+  StepColumnOptions stepColumns;  ///< assembly.step: parts nested in patch columns
 };
 
 /// What was written and the figures of the run.
@@ -32,7 +34,8 @@ struct ExportReport {
   std::vector<std::string> files;  ///< relative to FABDIR, in the order written
   ScheduleTotals totals;
   int stepPrototypes = 0;
-  int stepInstances = 0;
+  int stepInstances = 0;  ///< parts in assembly.step (leaves of its expanded tree)
+  StepColumnReport stepColumns;
   long long assemblyStepBytes = 0;
   double stepSeconds = 0.0;
   double dxfSeconds = 0.0;  ///< flat patterns, nesting and sheets

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <unordered_map>
 
 namespace rotpatch {
 
@@ -50,7 +51,6 @@ bool parseStepText(const std::string& s, StepText& out) {
         // Line breaks outside strings carry no meaning; OpenCASCADE indents continuation lines.
         while (!body.empty() && body.back() == ' ') body.pop_back();
         while (i + 1 < n && (s[i + 1] == ' ' || s[i + 1] == '\n' || s[i + 1] == '\r')) ++i;
-        body += ' ';
         continue;
       }
       body += c;
@@ -64,9 +64,11 @@ bool parseStepText(const std::string& s, StepText& out) {
 }
 
 /// Rewrites "#<id>" outside strings through `map`; with `digits` > 0 also rewrites every real
-/// number outside strings with that many significant digits (integers stay as they are).
+/// number outside strings with that many significant digits (integers stay as they are), and
+/// reals smaller in magnitude than `zeroBelow` as 0.
 template <class Map>
-std::string renumber(const std::string& body, const Map& map, int digits = 0) {
+std::string renumber(const std::string& body, const Map& map, int digits = 0,
+                     double zeroBelow = 0.0) {
   std::string out;
   out.reserve(body.size() + 8);
   bool quoted = false;
@@ -105,7 +107,8 @@ std::string renumber(const std::string& body, const Map& map, int digits = 0) {
         }
       }
       const std::string token = body.substr(i, k - i);
-      out += real ? stepReal(std::strtod(token.c_str(), nullptr), digits) : token;
+      const double x = real ? std::strtod(token.c_str(), nullptr) : 0.0;
+      out += !real ? token : std::abs(x) < zeroBelow ? "0." : stepReal(x, digits);
       i = k - 1;
       continue;
     }
@@ -212,6 +215,9 @@ bool findRefs(const StepText& t, PrototypeRefs& r) {
 /// (structures of 100 m: 1e-5 mm; unit vectors: 1e-10).
 constexpr int kPrototypeDigits = 12;
 constexpr int kPlacementDigits = 10;
+/// Coordinates (mm) and direction components below this are written as 0: they are rounding
+/// noise of the prototypes' frames (1e-12 mm, 1e-15), far below the files' 1e-7 mm uncertainty.
+constexpr double kZeroBelow = 1e-10;
 
 /// Writes "#id=body;" wrapping the body after commas (outside strings) near 76 columns.
 void emit(std::string& out, long id, const std::string& body) {
@@ -255,7 +261,9 @@ std::string stepReal(double x, int digits) {
 }
 
 Result<std::string> assembleStepText(const std::vector<std::string>& texts, const std::string& name,
-                                     const std::vector<StepAssemblyInstance>& instances) {
+                                     const std::vector<StepAssemblyInstance>& instances,
+                                     const std::vector<StepAssemblySub>& subs,
+                                     const std::vector<StepAssemblySubInstance>& subInstances) {
   if (texts.empty()) return Status::internal("assembly: no prototypes");
   std::vector<StepText> files(texts.size());
   std::vector<PrototypeRefs> refs(texts.size());
@@ -276,7 +284,10 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
     return Status::internal("assembly: no application context");
 
   std::string out;
-  out.reserve(texts.size() * 20000 + instances.size() * 560 + 4096);
+  size_t shuos = 0;
+  for (const auto& in : subInstances) shuos += in.partNames.size();
+  out.reserve(texts.size() * 20000 + (instances.size() + subInstances.size()) * 560 + shuos * 110 +
+              4096);
   // Header: the first file's, with the assembly's name.
   std::string header = files[0].header;
   const size_t fn = header.find("FILE_NAME(");
@@ -292,10 +303,31 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
   long globalProtocol = 0, globalContext = 0;
   for (size_t f = 0; f < files.size(); ++f) {
     auto& map = maps[f];
-    for (const Entity& e : files[f].entities) {
+    // Points and directions (entities without references) are written once per prototype:
+    // identical ones (after rounding) become one entity, as STEP allows for representation
+    // items of one representation context. Lossless: every reference sees the same values.
+    const auto& entities = files[f].entities;
+    std::vector<std::string> leafText(entities.size());
+    std::vector<char> skip(entities.size(), 0);
+    std::unordered_map<std::string, long> leafIds;
+    for (size_t k = 0; k < entities.size(); ++k) {
+      const Entity& e = entities[k];
       if (f > 0 && (startsWith(e.body, "APPLICATION_PROTOCOL_DEFINITION(") ||
-                    startsWith(e.body, "APPLICATION_CONTEXT(")))
+                    startsWith(e.body, "APPLICATION_CONTEXT("))) {
+        skip[k] = 1;
         continue;
+      }
+      if ((startsWith(e.body, "CARTESIAN_POINT(") || startsWith(e.body, "DIRECTION(")) &&
+          references(e.body).empty()) {
+        leafText[k] = renumber(
+            e.body, [](long id) { return id; }, kPrototypeDigits, kZeroBelow);
+        auto [it, fresh] = leafIds.emplace(leafText[k], next);
+        if (!fresh) {
+          map[e.id] = it->second;
+          skip[k] = 1;
+          continue;
+        }
+      }
       map[e.id] = next++;
     }
     if (f == 0) {
@@ -316,85 +348,176 @@ Result<std::string> assembleStepText(const std::vector<std::string>& texts, cons
       }
       return it->second;
     };
-    for (const Entity& e : files[f].entities) {
-      if (f > 0 && (startsWith(e.body, "APPLICATION_PROTOCOL_DEFINITION(") ||
-                    startsWith(e.body, "APPLICATION_CONTEXT(")))
-        continue;
-      emit(out, map[e.id], renumber(e.body, lookup, kPrototypeDigits));
+    for (size_t k = 0; k < entities.size(); ++k) {
+      if (skip[k]) continue;
+      const Entity& e = entities[k];
+      emit(out, map[e.id],
+           leafText[k].empty() ? renumber(e.body, lookup, kPrototypeDigits) : leafText[k]);
     }
     if (bad)
       return Status::internal("assembly: prototype " + std::to_string(f) +
                               " refers to a missing entity");
   }
 
-  // The structure's product.
-  const long pdc = next++, pc = next++, prod = next++, pdf = next++, pd = next++, pds = next++;
-  const long rep = next++, sdr = next++, cat = next++, origin = next++, o0 = next++, oz = next++,
-             ox = next++;
-  const long firstInstance = next;
+  // Ids: the structure's product, the sub-assemblies' products, the components of the
+  // sub-assemblies, the instances in the structure, the sub-assembly instances, the SHUOs.
+  constexpr int kPerProduct = 10;  // product .. shape definition representation, origin axis
   constexpr int kPerInstance = 9;
+  const long pdc = next++, pc = next++, cat = next++;
+  const long rootBase = next;
+  next += kPerProduct;
+  const long firstSub = next;
+  next += kPerProduct * static_cast<long>(subs.size());
+  std::vector<long> firstComponent(subs.size());
+  for (size_t s = 0; s < subs.size(); ++s) {
+    firstComponent[s] = next;
+    next += kPerInstance * static_cast<long>(subs[s].components.size());
+  }
+  const long firstInstance = next;
   next += kPerInstance * static_cast<long>(instances.size());
+  const long firstSubInstance = next;
+  next += kPerInstance * static_cast<long>(subInstances.size());
+  const long firstShuo = next;
   const long ctx = maps[0][refs[0].context];
-  emit(out, pdc,
-       "PRODUCT_DEFINITION_CONTEXT('part definition',#" + std::to_string(globalContext) +
-           ",'design')");
-  emit(out, pc, "PRODUCT_CONTEXT('',#" + std::to_string(globalContext) + ",'mechanical')");
-  emit(out, prod,
-       "PRODUCT(" + quote(name) + "," + quote(name) + ",'',(#" + std::to_string(pc) + "))");
-  emit(out, pdf, "PRODUCT_DEFINITION_FORMATION('','',#" + std::to_string(prod) + ")");
-  emit(out, pd,
-       "PRODUCT_DEFINITION('design','',#" + std::to_string(pdf) + ",#" + std::to_string(pdc) + ")");
-  emit(out, pds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(pd) + ")");
-  std::string items = "#" + std::to_string(origin);
-  for (size_t k = 0; k < instances.size(); ++k)
-    items += ",#" + std::to_string(firstInstance + kPerInstance * static_cast<long>(k));
-  emit(out, rep,
-       "SHAPE_REPRESENTATION(''," + std::string("(") + items + "),#" + std::to_string(ctx) + ")");
-  emit(
-      out, sdr,
-      "SHAPE_DEFINITION_REPRESENTATION(#" + std::to_string(pds) + ",#" + std::to_string(rep) + ")");
-  emit(out, cat, "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#" + std::to_string(prod) + "))");
-  emit(out, origin,
-       "AXIS2_PLACEMENT_3D('',#" + std::to_string(o0) + ",#" + std::to_string(oz) + ",#" +
-           std::to_string(ox) + ")");
-  emit(out, o0, "CARTESIAN_POINT('',(0.,0.,0.))");
-  emit(out, oz, "DIRECTION('',(0.,0.,1.))");
-  emit(out, ox, "DIRECTION('',(1.,0.,0.))");
-  for (size_t k = 0; k < instances.size(); ++k) {
-    const StepAssemblyInstance& in = instances[k];
-    if (in.prototype < 0 || in.prototype >= static_cast<int>(files.size()))
-      return Status::internal("assembly: instance " + in.name + " has no prototype");
-    const PrototypeRefs& r = refs[in.prototype];
-    const auto& map = maps[in.prototype];
-    const long b = firstInstance + kPerInstance * static_cast<long>(k);
+  // Entities of a product block at `b`: product, formation, definition, definition shape,
+  // representation, its definition, origin axis with its point and directions.
+  struct ProductIds {
+    long prod, pdf, pd, pds, rep, sdr, origin;
+  };
+  auto productIds = [](long b) { return ProductIds{b, b + 1, b + 2, b + 3, b + 4, b + 5, b + 6}; };
+  const ProductIds root = productIds(rootBase);
+  auto emitProduct = [&](const ProductIds& p, const std::string& productName,
+                         const std::string& items) {
+    emit(out, p.prod,
+         "PRODUCT(" + quote(productName) + "," + quote(productName) + ",'',(#" +
+             std::to_string(pc) + "))");
+    emit(out, p.pdf, "PRODUCT_DEFINITION_FORMATION('','',#" + std::to_string(p.prod) + ")");
+    emit(out, p.pd,
+         "PRODUCT_DEFINITION('design','',#" + std::to_string(p.pdf) + ",#" + std::to_string(pdc) +
+             ")");
+    emit(out, p.pds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(p.pd) + ")");
+    emit(out, p.rep,
+         "SHAPE_REPRESENTATION('',(#" + std::to_string(p.origin) + items + "),#" +
+             std::to_string(ctx) + ")");
+    emit(out, p.sdr,
+         "SHAPE_DEFINITION_REPRESENTATION(#" + std::to_string(p.pds) + ",#" +
+             std::to_string(p.rep) + ")");
+    emit(out, p.origin,
+         "AXIS2_PLACEMENT_3D('',#" + std::to_string(p.origin + 1) + ",#" +
+             std::to_string(p.origin + 2) + ",#" + std::to_string(p.origin + 3) + ")");
+    emit(out, p.origin + 1, "CARTESIAN_POINT('',(0.,0.,0.))");
+    emit(out, p.origin + 2, "DIRECTION('',(0.,0.,1.))");
+    emit(out, p.origin + 3, "DIRECTION('',(1.,0.,0.))");
+  };
+  // The axis placements of `count` instance blocks from `first`, as ",#a,#b...".
+  auto axes = [](long first, size_t count) {
+    std::string items;
+    for (size_t k = 0; k < count; ++k)
+      items += ",#" + std::to_string(first + kPerInstance * static_cast<long>(k));
+    return items;
+  };
+  auto triple = [](const Vec3& v) {
+    auto real = [](double x) {
+      return std::abs(x) < kZeroBelow ? std::string("0.") : stepReal(x, kPlacementDigits);
+    };
+    return "(" + real(v.x()) + "," + real(v.y()) + "," + real(v.z()) + ")";
+  };
+  // One instance block at `b` of the child (definition, representation, origin axis) in the
+  // parent (definition, representation) by x -> R x + t; returns the NAUO's id.
+  auto emitInstance = [&](long b, long ordinal, const std::string& instanceName, long childPd,
+                          long childRep, long childOrigin, long parentPd, long parentRep,
+                          const Mat3& R, const Vec3& t) {
     const long axis = b, point = b + 1, dz = b + 2, dx = b + 3, idt = b + 4, rr = b + 5,
                nauo = b + 6, ipds = b + 7, cdsr = b + 8;
-    const Vec3 z = in.R.col(2), x = in.R.col(0);
-    auto triple = [](const Vec3& v) {
-      return "(" + stepReal(v.x(), kPlacementDigits) + "," + stepReal(v.y(), kPlacementDigits) +
-             "," + stepReal(v.z(), kPlacementDigits) + ")";
-    };
     emit(out, axis,
          "AXIS2_PLACEMENT_3D('',#" + std::to_string(point) + ",#" + std::to_string(dz) + ",#" +
              std::to_string(dx) + ")");
-    emit(out, point, "CARTESIAN_POINT(''," + triple(in.t) + ")");
-    emit(out, dz, "DIRECTION(''," + triple(z) + ")");
-    emit(out, dx, "DIRECTION(''," + triple(x) + ")");
+    emit(out, point, "CARTESIAN_POINT(''," + triple(t) + ")");
+    emit(out, dz, "DIRECTION(''," + triple(R.col(2)) + ")");
+    emit(out, dx, "DIRECTION(''," + triple(R.col(0)) + ")");
     emit(out, idt,
-         "ITEM_DEFINED_TRANSFORMATION('','',#" + std::to_string(map.at(r.originAxis)) + ",#" +
+         "ITEM_DEFINED_TRANSFORMATION('','',#" + std::to_string(childOrigin) + ",#" +
              std::to_string(axis) + ")");
     emit(out, rr,
-         "(REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(map.at(r.shapeRepresentation)) +
-             ",#" + std::to_string(rep) + ")REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
+         "(REPRESENTATION_RELATIONSHIP('','',#" + std::to_string(childRep) + ",#" +
+             std::to_string(parentRep) + ")REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#" +
              std::to_string(idt) + ")SHAPE_REPRESENTATION_RELATIONSHIP())");
     emit(out, nauo,
-         "NEXT_ASSEMBLY_USAGE_OCCURRENCE(" + quote(std::to_string(k + 1)) + "," + quote(in.name) +
-             ",'',#" + std::to_string(pd) + ",#" + std::to_string(map.at(r.productDefinition)) +
-             ",$)");
+         "NEXT_ASSEMBLY_USAGE_OCCURRENCE(" + quote(std::to_string(ordinal)) + "," +
+             quote(instanceName) + ",'',#" + std::to_string(parentPd) + ",#" +
+             std::to_string(childPd) + ",$)");
     emit(out, ipds, "PRODUCT_DEFINITION_SHAPE('','',#" + std::to_string(nauo) + ")");
     emit(out, cdsr,
          "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(#" + std::to_string(rr) + ",#" +
              std::to_string(ipds) + ")");
+    return nauo;
+  };
+  auto checkPrototype = [&](const StepAssemblyInstance& in) {
+    return in.prototype >= 0 && in.prototype < static_cast<int>(files.size());
+  };
+
+  emit(out, pdc,
+       "PRODUCT_DEFINITION_CONTEXT('part definition',#" + std::to_string(globalContext) +
+           ",'design')");
+  emit(out, pc, "PRODUCT_CONTEXT('',#" + std::to_string(globalContext) + ",'mechanical')");
+  std::string products = "#" + std::to_string(root.prod);
+  for (size_t s = 0; s < subs.size(); ++s)
+    products +=
+        ",#" + std::to_string(productIds(firstSub + kPerProduct * static_cast<long>(s)).prod);
+  emit(out, cat, "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(" + products + "))");
+  emitProduct(root, name,
+              axes(firstInstance, instances.size()) + axes(firstSubInstance, subInstances.size()));
+  // Sub-assemblies and their components; the NAUO of each component, for the SHUOs.
+  std::vector<std::vector<long>> componentNauo(subs.size());
+  for (size_t s = 0; s < subs.size(); ++s) {
+    const ProductIds sub = productIds(firstSub + kPerProduct * static_cast<long>(s));
+    emitProduct(sub, subs[s].name, axes(firstComponent[s], subs[s].components.size()));
+    for (size_t k = 0; k < subs[s].components.size(); ++k) {
+      const StepAssemblyInstance& in = subs[s].components[k];
+      if (!checkPrototype(in))
+        return Status::internal("assembly: component " + in.name + " of " + subs[s].name +
+                                " has no prototype");
+      const PrototypeRefs& r = refs[in.prototype];
+      const auto& map = maps[in.prototype];
+      componentNauo[s].push_back(emitInstance(
+          firstComponent[s] + kPerInstance * static_cast<long>(k), static_cast<long>(k + 1),
+          in.name, map.at(r.productDefinition), map.at(r.shapeRepresentation), map.at(r.originAxis),
+          sub.pd, sub.rep, in.R, in.t));
+    }
+  }
+  for (size_t k = 0; k < instances.size(); ++k) {
+    const StepAssemblyInstance& in = instances[k];
+    if (!checkPrototype(in))
+      return Status::internal("assembly: instance " + in.name + " has no prototype");
+    const PrototypeRefs& r = refs[in.prototype];
+    const auto& map = maps[in.prototype];
+    emitInstance(firstInstance + kPerInstance * static_cast<long>(k), static_cast<long>(k + 1),
+                 in.name, map.at(r.productDefinition), map.at(r.shapeRepresentation),
+                 map.at(r.originAxis), root.pd, root.rep, in.R, in.t);
+  }
+  long shuo = firstShuo;
+  for (size_t k = 0; k < subInstances.size(); ++k) {
+    const StepAssemblySubInstance& in = subInstances[k];
+    if (in.sub < 0 || in.sub >= static_cast<int>(subs.size()))
+      return Status::internal("assembly: instance " + in.name + " has no sub-assembly");
+    const StepAssemblySub& s = subs[in.sub];
+    if (in.partNames.size() != s.components.size())
+      return Status::internal("assembly: instance " + in.name + " names " +
+                              std::to_string(in.partNames.size()) + " parts for " +
+                              std::to_string(s.components.size()) + " components");
+    const ProductIds sub = productIds(firstSub + kPerProduct * static_cast<long>(in.sub));
+    const long upper = emitInstance(firstSubInstance + kPerInstance * static_cast<long>(k),
+                                    static_cast<long>(instances.size() + k + 1), in.name, sub.pd,
+                                    sub.rep, sub.origin, root.pd, root.rep, in.R, in.t);
+    for (size_t c = 0; c < s.components.size(); ++c) {
+      const StepAssemblyInstance& comp = s.components[c];
+      const long leafPd = maps[comp.prototype].at(refs[comp.prototype].productDefinition);
+      emit(out, shuo++,
+           "SPECIFIED_HIGHER_USAGE_OCCURRENCE(" + quote(in.partNames[c]) + "," +
+               quote(in.partNames[c]) + ",'',#" + std::to_string(root.pd) + ",#" +
+               std::to_string(leafPd) + ",$,#" + std::to_string(upper) + ",#" +
+               std::to_string(componentNauo[in.sub][c]) + ")");
+    }
   }
   out += "ENDSEC;\nEND-ISO-10303-21;\n";
   return out;

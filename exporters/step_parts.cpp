@@ -131,6 +131,7 @@ Result<StepParts> stepParts(const fabrication::FabricationModel& model,
       in.placement.R = mirror ? Mat3(m.placement.R * M) : m.placement.R;
       in.placement.t = m.placement.t;
       out.instances.push_back(in);
+      out.instancePart.push_back(m.part);
     }
   }
   return out;

@@ -19,6 +19,7 @@ struct StepParts {
   std::vector<int> prototypeClass;      ///< per prototype: index into model.classes
   std::vector<bool> mirrored;           ///< per prototype: the mirror image of its class prototype
   std::vector<StepInstance> instances;  ///< one per class member, in class then member order
+  std::vector<int> instancePart;        ///< per instance: its part (index into model.parts)
 };
 
 /// Builds the prototypes (coloured by `colours`, one per class) and instances. Errors

@@ -661,7 +661,20 @@ Result<BeamSection> parseBeamSection(const std::string& text) {
 
 Status writePrototypeStep(const std::string& path, const StepPrototype& prototype,
                           const StepOptions& options) {
-  return writeStepFiles({prototype}, {path}, "", "", {}, options);
+  return writeStepFiles({prototype}, {path}, "", "", StepAssemblyTree{}, options);
+}
+
+Mat3 nearestRotation(const Mat3& R) {
+  Eigen::JacobiSVD<Mat3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+size_t StepAssemblyTree::partCount() const {
+  size_t n = instances.size();
+  for (const auto& in : subAssemblyInstances)
+    if (in.subAssembly >= 0 && in.subAssembly < static_cast<int>(subAssemblies.size()))
+      n += subAssemblies[in.subAssembly].components.size();
+  return n;
 }
 
 Status writeAssemblyStep(const std::string& path, const std::string& name,
@@ -671,18 +684,52 @@ Status writeAssemblyStep(const std::string& path, const std::string& name,
                         instances, options);
 }
 
+Status writeAssemblyStep(const std::string& path, const std::string& name,
+                         const std::vector<StepPrototype>& prototypes, const StepAssemblyTree& tree,
+                         const StepOptions& options) {
+  return writeStepFiles(prototypes, std::vector<std::string>(prototypes.size()), path, name, tree,
+                        options);
+}
+
 Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
                       const std::vector<std::string>& prototypePaths,
                       const std::string& assemblyPath, const std::string& assemblyName,
                       const std::vector<StepInstance>& instances, const StepOptions& options) {
+  StepAssemblyTree tree;
+  tree.instances = instances;
+  return writeStepFiles(prototypes, prototypePaths, assemblyPath, assemblyName, tree, options);
+}
+
+Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
+                      const std::vector<std::string>& prototypePaths,
+                      const std::string& assemblyPath, const std::string& assemblyName,
+                      const StepAssemblyTree& tree, const StepOptions& options) {
   initOcct();
   if (prototypePaths.size() != prototypes.size())
     return Status::internal("writeStepFiles: one path per prototype expected");
-  for (const StepInstance& in : instances) {
+  auto properMotion = [](const fabrication::Placement& p) {
+    return p.R.allFinite() && p.t.allFinite() && p.R.determinant() > 0.5;
+  };
+  auto checkInstance = [&](const StepInstance& in) {
     if (in.prototype < 0 || in.prototype >= static_cast<int>(prototypes.size()))
       return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no prototype");
-    if (!in.placement.R.allFinite() || !in.placement.t.allFinite() ||
-        in.placement.R.determinant() < 0.5)
+    if (!properMotion(in.placement))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name +
+                                  " is not a proper rigid motion");
+    return Status::ok();
+  };
+  for (const StepInstance& in : tree.instances) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
+  for (const StepSubAssembly& sub : tree.subAssemblies)
+    for (const StepInstance& in : sub.components) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
+  for (const StepSubAssemblyInstance& in : tree.subAssemblyInstances) {
+    if (in.subAssembly < 0 || in.subAssembly >= static_cast<int>(tree.subAssemblies.size()))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no sub-assembly");
+    if (in.partIds.size() != tree.subAssemblies[in.subAssembly].components.size())
+      return Status::invalidInput(
+          assemblyPath + ": instance " + in.name + " names " + std::to_string(in.partIds.size()) +
+          " parts for " + std::to_string(tree.subAssemblies[in.subAssembly].components.size()) +
+          " components");
+    if (!properMotion(in.placement))
       return Status::invalidInput(assemblyPath + ": instance " + in.name +
                                   " is not a proper rigid motion");
   }
@@ -714,18 +761,36 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
     if (assemblyPath.empty()) return Status::ok();
     where = assemblyPath;
     if (assemble) {
-      std::vector<StepAssemblyInstance> parts;
-      parts.reserve(instances.size());
-      for (const StepInstance& in : instances) {
+      auto toText = [](const StepInstance& in) {
         StepAssemblyInstance a;
         a.prototype = in.prototype;
         a.name = in.name;
-        Eigen::JacobiSVD<Mat3> svd(in.placement.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        a.R = svd.matrixU() * svd.matrixV().transpose();
+        a.R = nearestRotation(in.placement.R);
         a.t = in.placement.t;
-        parts.push_back(std::move(a));
+        return a;
+      };
+      std::vector<StepAssemblyInstance> parts;
+      parts.reserve(tree.instances.size());
+      for (const StepInstance& in : tree.instances) parts.push_back(toText(in));
+      std::vector<StepAssemblySub> subs;
+      for (const StepSubAssembly& sub : tree.subAssemblies) {
+        StepAssemblySub s;
+        s.name = sub.name;
+        for (const StepInstance& in : sub.components) s.components.push_back(toText(in));
+        subs.push_back(std::move(s));
       }
-      auto text = assembleStepText(texts, assemblyName, parts);
+      std::vector<StepAssemblySubInstance> subInstances;
+      subInstances.reserve(tree.subAssemblyInstances.size());
+      for (const StepSubAssemblyInstance& in : tree.subAssemblyInstances) {
+        StepAssemblySubInstance a;
+        a.sub = in.subAssembly;
+        a.name = in.name;
+        a.R = nearestRotation(in.placement.R);
+        a.t = in.placement.t;
+        a.partNames = in.partIds;
+        subInstances.push_back(std::move(a));
+      }
+      auto text = assembleStepText(texts, assemblyName, parts, subs, subInstances);
       if (!text) return Status::internal(assemblyPath + ": " + text.status().message());
       return writeFileAtomically(
           assemblyPath,

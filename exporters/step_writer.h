@@ -81,6 +81,38 @@ struct StepInstance {
   fabrication::Placement placement;  ///< det R = +1
 };
 
+/// A sub-assembly of the structure: a product whose components place prototypes in its own
+/// frame. The component names are shared by every instance of the sub-assembly, so they name
+/// what is the same in all of them (class and row, "P-07 row 5"), never a part id.
+struct StepSubAssembly {
+  std::string name;                      ///< the product name ("patch 0 column")
+  std::vector<StepInstance> components;  ///< placements in the sub-assembly's frame
+};
+
+/// One instance of a sub-assembly in the structure.
+struct StepSubAssemblyInstance {
+  int subAssembly = -1;              ///< index into the sub-assemblies
+  std::string name;                  ///< "patch 0 position 3"
+  fabrication::Placement placement;  ///< det R = +1, from the sub-assembly's frame (mm)
+  /// Per component of the sub-assembly: the id of the part it is here ("P-07-03"), written as a
+  /// specified_higher_usage_occurrence (the STEP name of one occurrence in a nested assembly).
+  std::vector<std::string> partIds;
+};
+
+/// The structure's assembly tree: parts placed directly in the structure, and sub-assemblies
+/// instanced in it. Expanded, every part appears once.
+struct StepAssemblyTree {
+  std::vector<StepInstance> instances;
+  std::vector<StepSubAssembly> subAssemblies;
+  std::vector<StepSubAssemblyInstance> subAssemblyInstances;
+  /// The number of parts of the expanded tree.
+  size_t partCount() const;
+};
+
+/// The rotation nearest to R (the orthogonal polar factor, from its SVD): what the assembly
+/// writes for an instance placed by R (det R > 0).
+Mat3 nearestRotation(const Mat3& R);
+
 /// Writes one prototype as a STEP file (one product named after it, coloured). Errors: kIo for
 /// a file that cannot be written, kInternal for a shape OpenCASCADE cannot build or that fails
 /// BRepCheck (the message names the prototype).
@@ -94,6 +126,12 @@ Status writeAssemblyStep(const std::string& path, const std::string& name,
                          const std::vector<StepPrototype>& prototypes,
                          const std::vector<StepInstance>& instances,
                          const StepOptions& options = {});
+/// Writes the assembly `name` of a tree: the sub-assemblies as products of their own, instanced
+/// in the structure, every nested part named by its id. Errors as above, and kInvalidInput for a
+/// sub-assembly instance with a bad index or a part id count unlike its components.
+Status writeAssemblyStep(const std::string& path, const std::string& name,
+                         const std::vector<StepPrototype>& prototypes, const StepAssemblyTree& tree,
+                         const StepOptions& options = {});
 
 /// Builds every prototype's shape once (on all cores) and writes prototype i to
 /// prototypePaths[i] (skipped when empty) and, unless assemblyPath is empty, the assembly of the
@@ -103,5 +141,10 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
                       const std::vector<std::string>& prototypePaths,
                       const std::string& assemblyPath, const std::string& assemblyName,
                       const std::vector<StepInstance>& instances, const StepOptions& options = {});
+/// As above, with the assembly of a tree.
+Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
+                      const std::vector<std::string>& prototypePaths,
+                      const std::string& assemblyPath, const std::string& assemblyName,
+                      const StepAssemblyTree& tree, const StepOptions& options = {});
 
 }  // namespace rotpatch

@@ -66,6 +66,7 @@ add_executable(exporters_tests
   exporters/nesting_test.cpp
   exporters/picture_test.cpp
   exporters/sheet_preview_test.cpp
+  exporters/step_columns_test.cpp
   exporters/step_writer_test.cpp
 )
 find_package(TinyGLTF REQUIRED)

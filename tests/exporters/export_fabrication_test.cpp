@@ -15,6 +15,7 @@
 #include "fabrication/fabrication_io.h"
 #include "tests/exporters/export_fixture.h"
 #include "tests/exporters/exporters_test_support.h"
+#include "tests/exporters/step_occurrences.h"
 #include "tests/exporters/step_reader.h"
 
 namespace rotpatch {
@@ -251,8 +252,10 @@ TEST(ExportFabrication, ClassStepFilesAreExactPrototypes) {
   EXPECT_GT(grids, 0) << "transition faces are smoothed grids";
 }
 
-/// Checks assembly.step against parts.json: one product per prototype plus the structure, one
-/// named component per part, placed where the part is.
+/// Checks assembly.step against parts.json: one product per prototype plus the structure and its
+/// patch columns; expanded, one leaf per part, identified by its part id (the component's name
+/// directly in the structure, the SHUO's name inside a column, read by an independent parse of
+/// the file since OpenCASCADE does not expose SHUO names) and placed where the part is.
 void checkAssembly(const Exported& e) {
   const json parts = readJson(e.file("parts.json"));
   const double tol = parts["tolerance_mm"].get<double>();
@@ -262,49 +265,109 @@ void checkAssembly(const Exported& e) {
   auto f = testing::readStep(e.file("assembly.step"));
   ASSERT_TRUE(f.ok);
   EXPECT_EQ(f.freeShapes, 1);
-  int assemblies = 0;
+  const auto occ = testing::readStepOccurrences(e.file("assembly.step"));
+  ASSERT_TRUE(occ.ok) << "every SHUO names one occurrence, consistent with its NAUOs";
+  int assemblies = 0, columns = 0;
   std::set<std::string> products;
   for (const auto& p : f.products) {
     if (p.isAssembly) {
       ++assemblies;
+      columns += p.name.rfind("patch ", 0) == 0;
       continue;
     }
     products.insert(p.name);
     EXPECT_TRUE(p.hasColour) << p.name;
     EXPECT_TRUE(testing::validShape(p.shape)) << p.name;
   }
-  EXPECT_EQ(assemblies, 1);
+  EXPECT_EQ(columns, e.report.stepColumns.subAssemblies);
+  EXPECT_EQ(assemblies, 1 + columns) << "the structure and its patch columns";
   for (const auto& [id, c] : classById)
     EXPECT_TRUE(products.count(id) || products.count(id + "-mirror")) << id;
   EXPECT_EQ(products.size(), static_cast<size_t>(e.report.stepPrototypes));
-  ASSERT_EQ(f.components.size(), parts["parts"].size()) << "one instance per part";
+  ASSERT_EQ(f.leaves.size(), parts["parts"].size()) << "one leaf per part";
+  EXPECT_EQ(occ.shuo.size(), static_cast<size_t>(e.report.stepColumns.nestedParts));
   std::set<std::string> seen;
   const Mat3 M = Vec3(1, 1, -1).asDiagonal();
-  for (const auto& comp : f.components) {
-    SCOPED_TRACE(comp.name);
-    ASSERT_TRUE(partById.count(comp.name)) << "named as in parts.json";
-    EXPECT_TRUE(seen.insert(comp.name).second);
-    const json& part = *partById[comp.name];
+  int nested = 0;
+  for (const auto& leaf : f.leaves) {
+    ASSERT_FALSE(leaf.path.empty());
+    SCOPED_TRACE(leaf.path.back());
+    ASSERT_LE(leaf.path.size(), 2u) << "the structure, its columns, their parts";
+    std::string id = leaf.path[0];
     const bool mirror =
-        comp.product.size() > 7 && comp.product.substr(comp.product.size() - 7) == "-mirror";
-    const std::string cls = mirror ? comp.product.substr(0, comp.product.size() - 7) : comp.product;
+        leaf.product.size() > 7 && leaf.product.substr(leaf.product.size() - 7) == "-mirror";
+    const std::string cls = mirror ? leaf.product.substr(0, leaf.product.size() - 7) : leaf.product;
+    if (leaf.path.size() == 2) {
+      ++nested;
+      auto it = occ.nestedNames.find({leaf.path[0], leaf.path[1]});
+      ASSERT_NE(it, occ.nestedNames.end()) << "a SHUO names the part in " << leaf.path[0];
+      id = it->second;
+      // The shared inner name says class and row, right for every instance of the column.
+      EXPECT_EQ(leaf.path[1].substr(0, leaf.path[1].find(' ')), cls);
+      EXPECT_EQ(leaf.path[1].substr(cls.size(), 5), " row ");
+    }
+    ASSERT_TRUE(partById.count(id)) << id << ": named as in parts.json";
+    EXPECT_TRUE(seen.insert(id).second) << id << " appears twice";
+    const json& part = *partById[id];
     EXPECT_EQ(part["class"], cls);
-    EXPECT_NEAR(comp.R.determinant(), 1.0, 1e-9) << "a proper rigid motion";
+    EXPECT_NEAR(leaf.R.determinant(), 1.0, 1e-9) << "a proper rigid motion";
     const json& c = *classById[cls];
     const auto proto = jsonPoints(c["prototype"]["points"]);
     const auto pts = jsonPoints(part["points"]);
     std::vector<int> corr;
     for (const auto& m : c["members"])
-      if (m["part"] == comp.name) corr = m["correspondence"].get<std::vector<int>>();
+      if (m["part"] == id) corr = m["correspondence"].get<std::vector<int>>();
     ASSERT_EQ(corr.size(), proto.size());
     for (size_t k = 0; k < proto.size(); ++k) {
-      const Vec3 q = comp.R * (mirror ? Vec3(M * proto[k]) : proto[k]) + comp.t;
-      EXPECT_LT((q - pts[corr[k]]).norm(), tol) << "point " << k;
+      const Vec3 q = leaf.R * (mirror ? Vec3(M * proto[k]) : proto[k]) + leaf.t;
+      EXPECT_LT((q - pts[corr[k]]).norm(), tol) << id << " point " << k;
     }
   }
+  EXPECT_EQ(seen.size(), parts["parts"].size()) << "every part id exactly once";
+  EXPECT_EQ(nested, e.report.stepColumns.nestedParts);
 }
 
-TEST(ExportFabrication, AssemblyPlacesEveryPartWhereItIs) { checkAssembly(framed()); }
+TEST(ExportFabrication, AssemblyPlacesEveryPartWhereItIs) {
+  const Exported& e = framed();
+  // The rows of the patch go into its columns; the transition column's parts stay flat.
+  EXPECT_GT(e.report.stepColumns.subAssemblies, 0);
+  EXPECT_GT(e.report.stepColumns.nestedParts, static_cast<int>(e.model.parts.size()) / 3);
+  EXPECT_GT(e.report.stepColumns.flatParts, 0);
+  EXPECT_EQ(e.report.stepColumns.rejectedRows, 0);
+  EXPECT_EQ(e.report.stepInstances, static_cast<int>(e.model.parts.size()));
+  checkAssembly(e);
+}
+
+TEST(ExportFabrication, FlatAssemblyOnRequest) {
+  ExportOptions o;
+  o.dxf = false;
+  o.view = false;
+  o.stepColumns.columns = false;
+  Exported e = exportSpec(frameSpec(), o);
+  EXPECT_EQ(e.report.stepColumns.subAssemblies, 0);
+  EXPECT_EQ(e.report.stepColumns.flatParts, static_cast<int>(e.model.parts.size()));
+  checkAssembly(e);
+  EXPECT_LT(fs::file_size(framed().file("assembly.step")), fs::file_size(e.file("assembly.step")))
+      << "columns make the file smaller";
+}
+
+TEST(ExportFabrication, ColumnsOfEveryFrameAndAp242) {
+  for (auto frame : {fabrication::FrameType::kNone, fabrication::FrameType::kDiagonal}) {
+    SCOPED_TRACE(fabrication::frameTypeName(frame));
+    testing::ModelSpec s = frameSpec();
+    s.frame = frame;
+    ExportOptions o;
+    o.dxf = false;
+    o.view = false;
+    if (frame == fabrication::FrameType::kDiagonal) o.stepOptions.schema = StepSchema::kAP242;
+    Exported e = exportSpec(s, o);
+    EXPECT_GT(e.report.stepColumns.nestedParts, 0);
+    if (o.stepOptions.schema == StepSchema::kAP242) {
+      EXPECT_NE(testing::readText(e.file("assembly.step")).find("AP242"), std::string::npos);
+    }
+    checkAssembly(e);
+  }
+}
 
 TEST(ExportFabrication, SameInputSameBytes) {
   const Exported& e = framed();

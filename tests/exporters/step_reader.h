@@ -53,10 +53,20 @@ struct StepComponent {
   Vec3 t = Vec3::Zero();
 };
 
+/// A leaf of the expanded assembly tree: the names of the components on its path from the free
+/// shape (outermost first), the product it places and its composed placement.
+struct StepLeaf {
+  std::vector<std::string> path;
+  std::string product;
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+};
+
 struct StepFile {
   bool ok = false;
-  std::vector<StepProduct> products;  ///< top-level labels (prototypes and assemblies)
-  std::vector<StepComponent> components;
+  std::vector<StepProduct> products;      ///< top-level labels (prototypes and assemblies)
+  std::vector<StepComponent> components;  ///< of every assembly
+  std::vector<StepLeaf> leaves;           ///< the free shapes' trees expanded
   int freeShapes = 0;
 };
 
@@ -65,6 +75,33 @@ inline std::string labelName(const TDF_Label& l) {
   if (!l.FindAttribute(TDataStd_Name::GetID(), n)) return "";
   TCollection_AsciiString s(n->Get());
   return s.ToCString();
+}
+
+inline void expandLeaves(const Handle(XCAFDoc_ShapeTool) & st, const TDF_Label& assembly,
+                         const gp_Trsf& location, std::vector<std::string>& path,
+                         std::vector<StepLeaf>& out) {
+  TDF_LabelSequence comps;
+  st->GetComponents(assembly, comps);
+  for (int k = 1; k <= comps.Length(); ++k) {
+    const TDF_Label& c = comps.Value(k);
+    TDF_Label ref;
+    if (!st->GetReferredShape(c, ref)) continue;
+    const gp_Trsf tr = location.Multiplied(st->GetLocation(c).Transformation());
+    path.push_back(labelName(c));
+    if (st->IsAssembly(ref)) {
+      expandLeaves(st, ref, tr, path, out);
+    } else {
+      StepLeaf leaf;
+      leaf.path = path;
+      leaf.product = labelName(ref);
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < 3; ++q) leaf.R(r, q) = tr.Value(r + 1, q + 1);
+        leaf.t(r) = tr.Value(r + 1, 4);
+      }
+      out.push_back(std::move(leaf));
+    }
+    path.pop_back();
+  }
 }
 
 inline StepFile readStep(const std::string& path) {
@@ -87,6 +124,10 @@ inline StepFile readStep(const std::string& path) {
   TDF_LabelSequence free, all;
   st->GetFreeShapes(free);
   f.freeShapes = free.Length();
+  for (int i = 1; i <= free.Length(); ++i) {
+    std::vector<std::string> names;
+    if (st->IsAssembly(free.Value(i))) expandLeaves(st, free.Value(i), gp_Trsf(), names, f.leaves);
+  }
   st->GetShapes(all);
   for (int i = 1; i <= all.Length(); ++i) {
     const TDF_Label& l = all.Value(i);

@@ -16,10 +16,13 @@
 #include <TopoDS_Vertex.hxx>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <random>
+#include <set>
 
 #include "examples/generators/sampling.h"
 #include "geometry/rotational_patch.h"
+#include "tests/exporters/step_occurrences.h"
 #include "tests/exporters/step_reader.h"
 #include "tests/support/test_support.h"
 
@@ -380,6 +383,127 @@ TEST(StepWriter, AssemblyPlacesOnePrototypePerClass) {
     EXPECT_EQ(g.components[k].name, instances[k].name);
     EXPECT_LT((g.components[k].t - instances[k].placement.t).norm(), 1e-9 * 20000.0);
   }
+}
+
+/// A column of two components instanced three times, and one part directly in the structure.
+StepAssemblyTree columnTree(int& parts) {
+  StepAssemblyTree tree;
+  StepSubAssembly sub;
+  sub.name = "patch 0 column";
+  for (int c = 0; c < 2; ++c) {
+    StepInstance in;
+    in.prototype = c == 0 ? 0 : 2;
+    in.name = (c == 0 ? "P-1" : "B-1") + std::string(" row ") + std::to_string(c);
+    const auto m = examples::randomRigidMotion(200 + c, 5000.0);
+    in.placement.R = m.R;
+    in.placement.t = m.t;
+    sub.components.push_back(in);
+  }
+  tree.subAssemblies.push_back(sub);
+  for (int k = 0; k < 3; ++k) {
+    StepSubAssemblyInstance in;
+    in.subAssembly = 0;
+    in.name = "patch 0 position " + std::to_string(k);
+    const auto m = examples::randomRigidMotion(300 + k, 20000.0);
+    in.placement.R = m.R;
+    in.placement.t = m.t;
+    in.partIds = {"P-1-" + std::to_string(k + 1), "B-1-" + std::to_string(k + 1)};
+    tree.subAssemblyInstances.push_back(in);
+  }
+  StepInstance flat;
+  flat.prototype = 1;
+  flat.name = "P-2-1";
+  const auto m = examples::randomRigidMotion(400, 20000.0);
+  flat.placement.R = m.R;
+  flat.placement.t = m.t;
+  tree.instances.push_back(flat);
+  parts = 7;
+  return tree;
+}
+
+TEST(StepWriter, NestedPartsAreNamedBySpecifiedHigherUsageOccurrences) {
+  TempDir dir;
+  const std::vector<StepPrototype> protos = {rotationalPanel(testPatch()), bilinearPanel(),
+                                             beam(BeamSection::Shape::kRectangular)};
+  int parts = 0;
+  const StepAssemblyTree tree = columnTree(parts);
+  ASSERT_EQ(tree.partCount(), static_cast<size_t>(parts));
+  // What each part id must be: its prototype and composed placement.
+  std::map<std::string, std::pair<std::string, fabrication::Placement>> expected;
+  for (const auto& in : tree.subAssemblyInstances)
+    for (size_t c = 0; c < in.partIds.size(); ++c) {
+      const auto& comp = tree.subAssemblies[0].components[c];
+      fabrication::Placement p;
+      p.R = in.placement.R * comp.placement.R;
+      p.t = in.placement.R * comp.placement.t + in.placement.t;
+      expected[in.partIds[c]] = {protos[comp.prototype].name, p};
+    }
+  expected["P-2-1"] = {protos[1].name, tree.instances[0].placement};
+  for (StepSchema schema : {StepSchema::kAP214, StepSchema::kAP242}) {
+    SCOPED_TRACE(schema == StepSchema::kAP214 ? "AP214" : "AP242");
+    StepOptions o;
+    o.schema = schema;
+    const std::string path = dir.file("nested.step");
+    Status st = writeAssemblyStep(path, "structure", protos, tree, o);
+    ASSERT_TRUE(st) << st.message();
+    EXPECT_NE(
+        testing::readText(path).find(schema == StepSchema::kAP214 ? "AUTOMOTIVE_DESIGN" : "AP242"),
+        std::string::npos);
+    auto f = testing::readStep(path);
+    ASSERT_TRUE(f.ok);
+    EXPECT_EQ(f.freeShapes, 1);
+    int assemblies = 0;
+    for (const auto& p : f.products) {
+      assemblies += p.isAssembly;
+      if (!p.isAssembly) {
+        EXPECT_TRUE(testing::validShape(p.shape)) << p.name;
+        EXPECT_TRUE(p.hasColour) << p.name;
+      }
+    }
+    EXPECT_EQ(assemblies, 2) << "the structure and its column";
+    EXPECT_EQ(f.products.size(), protos.size() + 2);
+    const auto occ = testing::readStepOccurrences(path);
+    ASSERT_TRUE(occ.ok);
+    EXPECT_EQ(occ.shuo.size(), 6u);
+    ASSERT_EQ(f.leaves.size(), static_cast<size_t>(parts));
+    std::set<std::string> seen;
+    for (const auto& leaf : f.leaves) {
+      std::string id = leaf.path[0];
+      if (leaf.path.size() == 2) {
+        auto it = occ.nestedNames.find({leaf.path[0], leaf.path[1]});
+        ASSERT_NE(it, occ.nestedNames.end()) << leaf.path[0] << " / " << leaf.path[1];
+        id = it->second;
+      }
+      SCOPED_TRACE(id);
+      ASSERT_TRUE(expected.count(id));
+      EXPECT_TRUE(seen.insert(id).second);
+      EXPECT_EQ(leaf.product, expected[id].first);
+      EXPECT_LT((leaf.R - expected[id].second.R).norm(), 1e-9);
+      EXPECT_LT((leaf.t - expected[id].second.t).norm(), 1e-9 * 40000.0);
+    }
+    EXPECT_EQ(seen.size(), expected.size());
+  }
+}
+
+TEST(StepWriter, BadTreesAreRejectedAndLeaveNoFile) {
+  TempDir dir;
+  const std::vector<StepPrototype> protos = {rotationalPanel(testPatch()), bilinearPanel(),
+                                             beam(BeamSection::Shape::kRectangular)};
+  int parts = 0;
+  StepAssemblyTree tree = columnTree(parts);
+  tree.subAssemblyInstances[1].partIds.pop_back();
+  Status st = writeAssemblyStep(dir.file("a.step"), "s", protos, tree);
+  EXPECT_EQ(st.code(), ErrorCode::kInvalidInput);
+  EXPECT_NE(st.message().find("patch 0 position 1"), std::string::npos) << st.message();
+  tree = columnTree(parts);
+  tree.subAssemblyInstances[2].subAssembly = 1;
+  EXPECT_EQ(writeAssemblyStep(dir.file("a.step"), "s", protos, tree).code(),
+            ErrorCode::kInvalidInput);
+  tree = columnTree(parts);
+  tree.subAssemblies[0].components[0].prototype = 5;
+  EXPECT_EQ(writeAssemblyStep(dir.file("a.step"), "s", protos, tree).code(),
+            ErrorCode::kInvalidInput);
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(StepWriter, SameInputSameBytesAndAp242) {
