@@ -82,8 +82,10 @@ void printExportReport(const std::string& dir, const ExportReport& r) {
         "error %.3f mm\n",
         t.sheets, 100.0 * t.sheetYield, t.unplacedParts.size(), t.maxDevelopmentErrorMm);
   if (r.stepPrototypes > 0)
-    std::printf("  STEP: %d prototypes, %d instances, assembly.step %.1f MB\n", r.stepPrototypes,
-                r.stepInstances, r.assemblyStepBytes / 1e6);
+    std::printf(
+        "  STEP: %d prototypes, %d instances (%d in %d patch columns), assembly.step %.1f MB\n",
+        r.stepPrototypes, r.stepInstances, r.stepColumns.nestedParts, r.stepColumns.subAssemblies,
+        r.assemblyStepBytes / 1e6);
   std::printf("  time: STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n", r.stepSeconds,
               r.dxfSeconds, r.viewSeconds, r.scheduleSeconds);
   std::fflush(stdout);

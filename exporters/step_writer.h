@@ -1,8 +1,9 @@
 #pragma once
 // STEP output with OpenCASCADE's XCAF (issue 6, item 1): one file per congruence class with the
 // prototype in its local frame, and one assembly of the whole structure in which each class is
-// one product placed by transforms (instances, not copies), named by class and part id and
-// coloured per class. Panels are exact surfaces (rotational panels a trimmed surface of
+// one product placed by transforms (instances, not copies), directly or through sub-assemblies
+// instanced in the structure (the patch columns of step_columns.h), named by class and part id
+// and coloured per class. Panels are exact surfaces (rotational panels a trimmed surface of
 // revolution of their B-spline profile, paper Section 1; bilinear panels degree-1 B-spline
 // surfaces), beams solids with their end cuts, nodes hub solids with stubs along their members.
 // Millimetres; AP214 by default, AP242 as an option. OpenCASCADE stays inside the .cpp.

@@ -104,7 +104,9 @@ inline void expandLeaves(const Handle(XCAFDoc_ShapeTool) & st, const TDF_Label& 
   }
 }
 
-inline StepFile readStep(const std::string& path) {
+/// Reads a STEP file with XCAF (names and colours on; SHUOs as OpenCASCADE reads them, for
+/// styles only, with `shuoMode`).
+inline StepFile readStep(const std::string& path, bool shuoMode = false) {
   static std::once_flag once;
   std::call_once(once, [] {
     STEPCAFControl_Controller::Init();
@@ -117,6 +119,7 @@ inline StepFile readStep(const std::string& path) {
   STEPCAFControl_Reader reader;
   reader.SetNameMode(true);
   reader.SetColorMode(true);
+  reader.SetSHUOMode(shuoMode);
   if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) return f;
   if (!reader.Transfer(doc)) return f;
   Handle(XCAFDoc_ShapeTool) st = XCAFDoc_DocumentTool::ShapeTool(doc->Main());

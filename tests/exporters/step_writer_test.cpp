@@ -482,6 +482,10 @@ TEST(StepWriter, NestedPartsAreNamedBySpecifiedHigherUsageOccurrences) {
       EXPECT_LT((leaf.t - expected[id].second.t).norm(), 1e-9 * 40000.0);
     }
     EXPECT_EQ(seen.size(), expected.size());
+    // OpenCASCADE's SHUO mode reads the file the same way (it takes SHUOs for styles only).
+    auto g = testing::readStep(path, true);
+    ASSERT_TRUE(g.ok);
+    EXPECT_EQ(g.leaves.size(), f.leaves.size());
   }
 }
 
