@@ -372,6 +372,9 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("optimization.gap_epsilon", "impl.",
                    "gap below which the direction v of Eq. 9-10 fades out, normalised units",
                    REF(double, pipeline.optimization.gapEpsilon), 0, 1, true));
+  v.push_back(real("optimization.fold_weight", "impl.",
+                   "w_f of a fold term, used in a second optimisation only if a profile folds over",
+                   REF(double, pipeline.foldWeight), 0, kInf, false));
   // ---------------------------------------------------------------------- tessellation
   v.push_back(real("tessellation.edge_length", "3.5, 4.1",
                    "l*, target edge length in the input's units (0: about target_faces faces)",

@@ -339,11 +339,24 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
         s[e] = (p.beamCuts[e].point - q).dot(n[e]) / x.dot(n[e]);
         P[e][k] = q + s[e] * x;
       }
-      if (!(s[1] - s[0] > kTol))
-        throw ShapeError{
-            "the beam section is too large for this member (its end cuts cross "
-            "inside it); choose a smaller --beam-section",
-            true};
+      if (!(s[1] - s[0] > kTol)) {
+        // The corners' lengths between the cuts are D - off_k . m (D on the centreline), linear
+        // in the section's size: the largest section of the same proportions that fits.
+        const double D = (p.beamCuts[1].point - a).dot(n[1]) / x.dot(n[1]) -
+                         (p.beamCuts[0].point - a).dot(n[0]) / x.dot(n[0]);
+        const Vec3 m = n[1] / x.dot(n[1]) - n[0] / x.dot(n[0]);
+        double worst = 0;
+        for (const Vec3& o : off) worst = std::max(worst, o.dot(m));
+        const double f = worst > 0 && D > 0 ? D / worst : 0.0;
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "the beam section %g x %g mm is too large for this member (%.0f mm long on "
+                      "its axis, its end cuts cross inside it); at most %.0f x %.0f mm fits, choose "
+                      "a smaller --beam-section",
+                      sec.widthMm, sec.heightMm, D, std::floor(f * sec.widthMm * 0.999),
+                      std::floor(f * sec.heightMm * 0.999));
+        throw ShapeError{buf, true};
+      }
     }
     std::vector<TopoDS_Shape> faces;
     faces.push_back(polygonFace({P[0][3], P[0][2], P[0][1], P[0][0]}));

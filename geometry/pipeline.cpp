@@ -133,29 +133,50 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
     ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "optimisation"));
     sw.lap();
     if (round > 0) retargetToMesh(as, res.mesh, res.grids);
-    auto counts0 = computeSideCounts(as, to);
-    if (!counts0) return counts0.status();
-    alignJunctionsToCounts(as, counts0.value());
-    auto opt = optimizeAssembly(as, oo);
-    if (!opt) return opt.status();
-    auto counts = computeSideCounts(as, to);
-    if (!counts) return counts.status();
-    if (hasSplitSides(counts.value()) && splitSidesChanged(counts0.value(), counts.value())) {
-      alignJunctionsToCounts(as, counts.value());
-      opt = optimizeAssembly(as, oo);
+    const std::vector<RotationalPatch> start = as.patches;
+    double tessSeconds = 0;
+    // Optimisation (Section 3.4), seam snapping and tessellation (Section 3.5) from `start`.
+    auto optimiseAndTessellate = [&](const GlobalOptimizationOptions& o) -> Status {
+      as.patches = start;
+      auto counts0 = computeSideCounts(as, to);
+      if (!counts0) return counts0.status();
+      alignJunctionsToCounts(as, counts0.value());
+      auto opt = optimizeAssembly(as, o);
       if (!opt) return opt.status();
+      auto counts = computeSideCounts(as, to);
+      if (!counts) return counts.status();
+      if (hasSplitSides(counts.value()) && splitSidesChanged(counts0.value(), counts.value())) {
+        alignJunctionsToCounts(as, counts.value());
+        opt = optimizeAssembly(as, o);
+        if (!opt) return opt.status();
+      }
+      res.optimization = opt.value();
+      res.stats.largestGap = largestGap(as) / diag;
+      res.snap = snapProfileSeams(as, options.snapTolerance * res.edgeLength);
+      Stopwatch tsw;
+      counts = computeSideCounts(as, to);
+      if (!counts) return counts.status();
+      res.counts = std::move(counts.value());
+      res.grids = tessellate(as, res.counts);
+      tessSeconds += tsw.lap();
+      res.foldedPatches = static_cast<int>(foldedPatches(res.grids).size());
+      return Status::ok();
+    };
+    ROTPATCH_RETURN_IF_ERROR(optimiseAndTessellate(oo));
+    // A profile that doubles back folds its rows over (measured on compas__hypar: 33 folded
+    // edges in one patch): then the optimisation again with the fold term, only then (it costs
+    // about twice the time and is not needed otherwise, see GlobalOptimizationOptions::wf).
+    res.foldTermUsed = false;
+    if (res.foldedPatches > 0 && !(oo.wf > 0) && options.foldWeight > 0) {
+      GlobalOptimizationOptions withFold = oo;
+      withFold.wf = options.foldWeight;
+      ROTPATCH_RETURN_IF_ERROR(optimiseAndTessellate(withFold));
+      res.foldTermUsed = true;
     }
-    res.optimization = opt.value();
-    res.stats.largestGap = largestGap(as) / diag;
-    res.snap = snapProfileSeams(as, options.snapTolerance * res.edgeLength);
-    totalOptimization += sw.lap();
+    totalOptimization += sw.lap() - tessSeconds;
+    totalTess += tessSeconds;
     reportProgress(progress, "tessellation", round / rounds);
     ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "tessellation"));
-    counts = computeSideCounts(as, to);
-    if (!counts) return counts.status();
-    res.counts = std::move(counts.value());
-    res.grids = tessellate(as, res.counts);
-    totalTess += sw.lap();
     reportProgress(progress, "post_processing", round / rounds);
     auto qm = postProcess(as, res.counts, res.grids, po);
     if (!qm) return qm.status();
@@ -178,6 +199,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   st.En = res.optimization.final.En;
   deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
+  st.foldTermUsed = res.foldTermUsed;
+  st.foldedPatches = res.foldedPatches;
   st.transitionRounds = res.mesh.iterations;
   st.transitionConverged = res.mesh.converged;
   addStage(stages, "statistics", sw.lap());

@@ -121,6 +121,8 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["max_deviation"] = s.maxDeviation;
   j["max_kink_deg"] = s.maxKinkDeg;
   j["largest_gap"] = s.largestGap;
+  j["fold_term_used"] = s.foldTermUsed;
+  j["folded_patches"] = s.foldedPatches;
   j["transition_rounds"] = s.transitionRounds;
   j["transition_converged"] = s.transitionConverged;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();

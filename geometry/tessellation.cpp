@@ -261,4 +261,20 @@ void alignJunctionsToCounts(PatchAssembly& as, const SideCounts& counts) {
     }
 }
 
+std::vector<int> foldedPatches(const std::vector<PatchGrid>& grids) {
+  std::vector<int> out;
+  for (size_t p = 0; p < grids.size(); ++p) {
+    const PatchGrid& g = grids[p];
+    auto at = [&](int i, int j) -> Vec3 { return g.points.row(g.index(i, j)).transpose(); };
+    auto normal = [&](int i, int j) -> Vec3 {
+      return (at(i + 1, j + 1) - at(i, j)).cross(at(i, j + 1) - at(i + 1, j));
+    };
+    bool folded = false;
+    for (int i = 0; i < g.nu && !folded; ++i)
+      for (int j = 0; j + 1 < g.nv && !folded; ++j) folded = normal(i, j).dot(normal(i, j + 1)) < 0;
+    if (folded) out.push_back(static_cast<int>(p));
+  }
+  return out;
+}
+
 }  // namespace rotpatch

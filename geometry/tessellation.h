@@ -60,6 +60,12 @@ struct PatchGrid {
 /// Tessellates every patch with the counts (Section 3.5).
 std::vector<PatchGrid> tessellate(const PatchAssembly& assembly, const SideCounts& counts);
 
+/// Patches whose tessellation folds over along the profile: two faces adjacent across a row line
+/// (same i, rows j and j + 1) with opposite normals, as when a profile doubles back. The patches
+/// stay rotational through the optimisation (Section 3.4), but nothing there stops a profile
+/// from folding.
+std::vector<int> foldedPatches(const std::vector<PatchGrid>& grids);
+
 /// Sets the parameters of contact pieces at T-junctions so that the junction is where the
 /// tessellation puts its vertex (the fraction of the long side's count reached there), so that
 /// the optimisation closes the gap the tessellation will see. Whole sides are unchanged.

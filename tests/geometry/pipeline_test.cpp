@@ -6,11 +6,14 @@
 
 #include "examples/generators/c1_sweep.h"
 #include "examples/generators/surfaces.h"
+#include "geometry/input_surface.h"
 #include "geometry/run_output.h"
+#include "geometry/tessellation.h"
 #include "tests/support/c1_case.h"
 #include "tests/support/c1_layout_case.h"
 #include "tests/support/grid_layout_case.h"
 #include "tests/support/quad_checks.h"
+#include "tests/support/test_support.h"
 
 namespace rotpatch {
 namespace {
@@ -31,6 +34,27 @@ double inputDiscretisationError(const testing::C1LayoutCase& c) {
 
 // Item 8: on exact C1 assemblies, n_t <= 2% of n_f and the optimised patches' largest gap below
 // 1e-3 of the diagonal; rows congruent; one seamless mesh.
+// compas__hypar (../shared, skipped without it): one patch's profile doubled back after the
+// optimisation (33 folded edges); the pipeline detects it and optimises again with the fold
+// term: no two faces of a row line with opposite normals remain.
+TEST(Pipeline, AFoldedProfileIsOptimisedAgainWithTheFoldTerm) {
+  const std::string shared = testing::sharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  auto input = loadInputSurface(shared + "/data/meshes/compas__hypar.obj");
+  ASSERT_TRUE(input.isOk()) << input.status().message();
+  auto res = runPipeline(input.value(), PipelineOptions{});
+  ASSERT_TRUE(res.isOk()) << res.status().message();
+  EXPECT_TRUE(res->foldTermUsed);
+  EXPECT_EQ(res->foldedPatches, 0);
+  EXPECT_TRUE(foldedPatches(res->grids).empty());
+  PipelineOptions never;
+  never.foldWeight = 0;
+  auto plain = runPipeline(input.value(), never);
+  ASSERT_TRUE(plain.isOk()) << plain.status().message();
+  EXPECT_FALSE(plain->foldTermUsed);
+  EXPECT_GT(plain->foldedPatches, 0) << "the case no longer folds: the test needs another input";
+}
+
 TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
   const std::vector<std::pair<std::string, examples::C1Sweep>> sweeps = {
       {"canopy", examples::c1Canopy()}, {"ring", examples::c1Ring()}, {"saddle ring", examples::c1SaddleRing()}};

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "examples/generators/c1_sweep.h"
 #include "tests/support/c1_case.h"
@@ -94,6 +96,32 @@ TEST(Tessellation, UniformGridRowsAreCongruentAlongTheArc) {
         EXPECT_LT((R * a + t - b).norm(), 1e-12 * c.diagonal) << "patch " << p << " (" << i << "," << j << ")";
       }
   }
+}
+
+// A grid whose rows double back (a Z-shaped profile swept about an axis) is folded; the exact
+// C1 patches are not.
+TEST(Tessellation, FoldedPatchesAreTheOnesWhoseRowsDoubleBack) {
+  auto c = testing::makeC1Case(examples::c1Ring(), 3000, 4, 11);
+  TessellationOptions o;
+  o.edgeLength = 0.03;
+  auto sc = computeSideCounts(c.assembly, o);
+  ASSERT_TRUE(sc.isOk());
+  auto grids = tessellate(c.assembly, sc.value());
+  EXPECT_TRUE(foldedPatches(grids).empty());
+  // Profile points (radius, height) going up, back down and up again, swept by 60 degrees.
+  PatchGrid g;
+  g.nu = 6;
+  const std::vector<std::array<double, 2>> profile = {{2.0, 0.0}, {2.0, 0.5}, {2.0, 1.0},
+                                                      {2.3, 0.6}, {2.6, 1.2}, {2.6, 1.7}};
+  g.nv = static_cast<int>(profile.size()) - 1;
+  g.points.resize((g.nu + 1) * (g.nv + 1), 3);
+  for (int j = 0; j <= g.nv; ++j)
+    for (int i = 0; i <= g.nu; ++i) {
+      const double a = i * (M_PI / 3) / g.nu;
+      g.points.row(g.index(i, j)) << profile[j][0] * std::cos(a), profile[j][0] * std::sin(a), profile[j][1];
+    }
+  grids.push_back(g);
+  EXPECT_EQ(foldedPatches(grids), std::vector<int>{static_cast<int>(grids.size()) - 1});
 }
 
 TEST(Tessellation, RejectsANonPositiveEdgeLength) {
