@@ -138,28 +138,37 @@ TEST(PostProcess, PreservedBoundaryVerticesAreNeverFreed) {
   EXPECT_EQ(testing::expectSeamless(soup, 1e-6), 1);
 }
 
+// A 20 x 20 grid on the plane z = 0.3 x - 0.2 y with 4-neighbour umbrellas, its middle 8 x 8
+// free and lifted off the plane.
+struct PlaneGrid {
+  static constexpr int n = 20;
+  MatX3 X{n * n, 3};
+  std::vector<std::vector<int>> nb = std::vector<std::vector<int>>(n * n);
+  std::vector<bool> free = std::vector<bool>(n * n, false);
+  static int id(int i, int j) { return j * n + i; }
+  static double z(int i, int j) { return 0.3 * i - 0.2 * j; }
+  PlaneGrid() {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        X.row(id(i, j)) << i, j, z(i, j);
+        if (i > 0) nb[id(i, j)].push_back(id(i - 1, j));
+        if (i + 1 < n) nb[id(i, j)].push_back(id(i + 1, j));
+        if (j > 0) nb[id(i, j)].push_back(id(i, j - 1));
+        if (j + 1 < n) nb[id(i, j)].push_back(id(i, j + 1));
+        if (i >= 6 && i < 14 && j >= 6 && j < 14) {
+          free[id(i, j)] = true;
+          X(id(i, j), 2) += 0.5 * std::sin(i * j);
+        }
+      }
+  }
+};
+
 // L^3 x = 0 reproduces affine functions: free vertices of a planar grid return to the plane.
 TEST(LaplacianSmoothing, ThirdOrderSmoothingRestoresAPlane) {
-  const int n = 20;
-  MatX3 X(n * n, 3);
-  std::vector<std::vector<int>> nb(n * n);
-  std::vector<bool> free(n * n, false);
-  auto id = [&](int i, int j) { return j * n + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      X.row(id(i, j)) << i, j, 0.3 * i - 0.2 * j;
-      if (i > 0) nb[id(i, j)].push_back(id(i - 1, j));
-      if (i + 1 < n) nb[id(i, j)].push_back(id(i + 1, j));
-      if (j > 0) nb[id(i, j)].push_back(id(i, j - 1));
-      if (j + 1 < n) nb[id(i, j)].push_back(id(i, j + 1));
-      if (i >= 6 && i < 14 && j >= 6 && j < 14) {
-        free[id(i, j)] = true;
-        X(id(i, j), 2) += 0.5 * std::sin(i * j);
-      }
-    }
-  ASSERT_TRUE(smoothThirdOrder(nb, free, X).isOk());
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) EXPECT_NEAR(X(id(i, j), 2), 0.3 * i - 0.2 * j, 1e-9) << i << "," << j;
+  PlaneGrid g;
+  ASSERT_TRUE(smoothThirdOrder(g.nb, g.free, g.X).isOk());
+  for (int j = 0; j < g.n; ++j)
+    for (int i = 0; i < g.n; ++i) EXPECT_NEAR(g.X(g.id(i, j), 2), g.z(i, j), 1e-9) << i << "," << j;
 }
 
 // A grid on a cylinder of radius R (angle step a, height step h) with the uniform umbrellas of
@@ -203,33 +212,17 @@ struct CylinderGrid {
 // With the closeness of SmoothingCloseness an affine design is still reproduced exactly (both
 // terms vanish on the plane), for any weight.
 TEST(LaplacianSmoothing, ClosenessKeepsAPlaneExact) {
-  const int n = 20;
-  MatX3 X(n * n, 3);
-  std::vector<std::vector<int>> nb(n * n);
-  std::vector<bool> free(n * n, false);
-  auto id = [&](int i, int j) { return j * n + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      X.row(id(i, j)) << i, j, 0.3 * i - 0.2 * j;
-      if (i > 0) nb[id(i, j)].push_back(id(i - 1, j));
-      if (i + 1 < n) nb[id(i, j)].push_back(id(i + 1, j));
-      if (j > 0) nb[id(i, j)].push_back(id(i, j - 1));
-      if (j + 1 < n) nb[id(i, j)].push_back(id(i, j + 1));
-      if (i >= 6 && i < 14 && j >= 6 && j < 14) {
-        free[id(i, j)] = true;
-        X(id(i, j), 2) += 0.5 * std::sin(i * j);
-      }
-    }
+  PlaneGrid g;
   const Vec3 normal = Vec3(0.3, -0.2, -1.0).normalized();
   SmoothingCloseness c;
   c.closest = [&](const Vec3& p) { return Vec3(p - p.dot(normal) * normal); };
   for (double lambda : {1e-7, 1e-3, 1.0}) {
     SCOPED_TRACE(lambda);
-    MatX3 Y = X;
+    MatX3 Y = g.X;
     c.lambda = lambda;
-    ASSERT_TRUE(smoothThirdOrder(nb, free, Y, c).isOk());
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) EXPECT_NEAR(Y(id(i, j), 2), 0.3 * i - 0.2 * j, 1e-9) << i << "," << j;
+    ASSERT_TRUE(smoothThirdOrder(g.nb, g.free, Y, c).isOk());
+    for (int j = 0; j < g.n; ++j)
+      for (int i = 0; i < g.n; ++i) EXPECT_NEAR(Y(g.id(i, j), 2), g.z(i, j), 1e-9) << i << "," << j;
   }
 }
 

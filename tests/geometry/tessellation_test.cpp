@@ -85,6 +85,7 @@ TEST(Tessellation, UniformGridRowsAreCongruentAlongTheArc) {
   auto sc = computeSideCounts(c.assembly, o);
   ASSERT_TRUE(sc.isOk());
   auto grids = tessellate(c.assembly, sc.value());
+  EXPECT_TRUE(foldedPatches(grids).empty());
   for (size_t p = 0; p < grids.size(); ++p) {
     const PatchGrid& g = grids[p];
     Mat3 R;
@@ -98,16 +99,9 @@ TEST(Tessellation, UniformGridRowsAreCongruentAlongTheArc) {
   }
 }
 
-// A grid whose rows double back (a Z-shaped profile swept about an axis) is folded; the exact
-// C1 patches are not.
+// A grid whose rows double back (a Z-shaped profile swept about an axis) is folded, a plain
+// sweep is not (the exact C1 grids are checked in UniformGridRowsAreCongruentAlongTheArc).
 TEST(Tessellation, FoldedPatchesAreTheOnesWhoseRowsDoubleBack) {
-  auto c = testing::makeC1Case(examples::c1Ring(), 3000, 4, 11);
-  TessellationOptions o;
-  o.edgeLength = 0.03;
-  auto sc = computeSideCounts(c.assembly, o);
-  ASSERT_TRUE(sc.isOk());
-  auto grids = tessellate(c.assembly, sc.value());
-  EXPECT_TRUE(foldedPatches(grids).empty());
   // Profile points (radius, height) going up, back down and up again, swept by 60 degrees.
   PatchGrid g;
   g.nu = 6;
@@ -120,8 +114,10 @@ TEST(Tessellation, FoldedPatchesAreTheOnesWhoseRowsDoubleBack) {
       const double a = i * (M_PI / 3) / g.nu;
       g.points.row(g.index(i, j)) << profile[j][0] * std::cos(a), profile[j][0] * std::sin(a), profile[j][1];
     }
-  grids.push_back(g);
-  EXPECT_EQ(foldedPatches(grids), std::vector<int>{static_cast<int>(grids.size()) - 1});
+  PatchGrid straight = g;
+  for (int j = 0; j <= g.nv; ++j)
+    for (int i = 0; i <= g.nu; ++i) straight.points(g.index(i, j), 2) = 0.4 * j;
+  EXPECT_EQ(foldedPatches({straight, g, straight}), std::vector<int>{1});
 }
 
 TEST(Tessellation, RejectsANonPositiveEdgeLength) {
