@@ -134,9 +134,10 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
     sw.lap();
     if (round > 0) retargetToMesh(as, res.mesh, res.grids);
     const std::vector<RotationalPatch> start = as.patches;
-    double tessSeconds = 0;
-    // Optimisation (Section 3.4), seam snapping and tessellation (Section 3.5) from `start`.
-    auto optimiseAndTessellate = [&](const GlobalOptimizationOptions& o) -> Status {
+    double tessSeconds = 0, postSeconds = 0;
+    // Optimisation (Section 3.4), seam snapping, tessellation (Section 3.5) and post-processing
+    // (Section 3.6) from `start`.
+    auto optimiseToMesh = [&](const GlobalOptimizationOptions& o) -> Status {
       as.patches = start;
       auto counts0 = computeSideCounts(as, to);
       if (!counts0) return counts0.status();
@@ -153,35 +154,56 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       res.optimization = opt.value();
       res.stats.largestGap = largestGap(as) / diag;
       res.snap = snapProfileSeams(as, options.snapTolerance * res.edgeLength);
+      reportProgress(progress, "tessellation", round / rounds);
+      ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "tessellation"));
       Stopwatch tsw;
       counts = computeSideCounts(as, to);
       if (!counts) return counts.status();
       res.counts = std::move(counts.value());
       res.grids = tessellate(as, res.counts);
-      tessSeconds += tsw.lap();
       res.foldedPatches = static_cast<int>(foldedPatches(res.grids).size());
+      tessSeconds += tsw.lap();
+      reportProgress(progress, "post_processing", round / rounds);
+      auto qm = postProcess(as, res.counts, res.grids, po);
+      if (!qm) return qm.status();
+      res.mesh = std::move(qm.value());
+      postSeconds += tsw.lap();
       return Status::ok();
     };
-    ROTPATCH_RETURN_IF_ERROR(optimiseAndTessellate(oo));
+    ROTPATCH_RETURN_IF_ERROR(optimiseToMesh(oo));
     // A profile that doubles back folds its rows over (measured on compas__hypar: 33 folded
-    // edges in one patch): then the optimisation again with the fold term, only then (it costs
-    // about twice the time and is not needed otherwise, see GlobalOptimizationOptions::wf).
+    // edges in one patch): then the optimisation again with the fold term (it costs about twice
+    // the time and is not needed otherwise, see GlobalOptimizationOptions::wf), and the result
+    // with fewer folded edges in the final mesh is kept (on dos__M2_eq_quad2 the fold lay in
+    // what became transition region, and the second result had a worse seam).
     res.foldTermUsed = false;
     if (res.foldedPatches > 0 && !(oo.wf > 0) && options.foldWeight > 0) {
+      const std::vector<RotationalPatch> plainPatches = as.patches;
+      const GlobalOptimizationReport plainOpt = res.optimization;
+      const SeamSnapReport plainSnap = res.snap;
+      const double plainGap = res.stats.largestGap;
+      const int plainFolded = res.foldedPatches;
+      SideCounts plainCounts = res.counts;
+      std::vector<PatchGrid> plainGrids = res.grids;
+      QuadMesh plainMesh = res.mesh;
       GlobalOptimizationOptions withFold = oo;
       withFold.wf = options.foldWeight;
-      ROTPATCH_RETURN_IF_ERROR(optimiseAndTessellate(withFold));
-      res.foldTermUsed = true;
+      ROTPATCH_RETURN_IF_ERROR(optimiseToMesh(withFold));
+      res.foldTermUsed = foldedEdges(res.mesh) < foldedEdges(plainMesh);
+      if (!res.foldTermUsed) {
+        as.patches = plainPatches;
+        res.optimization = plainOpt;
+        res.snap = plainSnap;
+        res.stats.largestGap = plainGap;
+        res.foldedPatches = plainFolded;
+        res.counts = std::move(plainCounts);
+        res.grids = std::move(plainGrids);
+        res.mesh = std::move(plainMesh);
+      }
     }
-    totalOptimization += sw.lap() - tessSeconds;
+    totalOptimization += sw.lap() - tessSeconds - postSeconds;
     totalTess += tessSeconds;
-    reportProgress(progress, "tessellation", round / rounds);
-    ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "tessellation"));
-    reportProgress(progress, "post_processing", round / rounds);
-    auto qm = postProcess(as, res.counts, res.grids, po);
-    if (!qm) return qm.status();
-    res.mesh = std::move(qm.value());
-    totalPost += sw.lap();
+    totalPost += postSeconds;
     res.rounds = round + 1;
   }
   addStage(stages, "optimisation", totalOptimization);
@@ -201,6 +223,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   st.foldTermUsed = res.foldTermUsed;
   st.foldedPatches = res.foldedPatches;
+  st.foldedEdges = foldedEdges(res.mesh);
   st.transitionRounds = res.mesh.iterations;
   st.transitionConverged = res.mesh.converged;
   addStage(stages, "statistics", sw.lap());

@@ -46,7 +46,8 @@ struct PipelineOptions {
   bool refit = true;
   GlobalOptimizationOptions optimization;  ///< weights {10, 1, 0.1, 0.01}, n_u = n_v = n_s = 5
   /// When a profile folds over after the optimisation (foldedPatches) and optimization.wf is 0,
-  /// the optimisation is repeated with wf = foldWeight; 0 never repeats it.
+  /// the optimisation is repeated with wf = foldWeight and the result with fewer folded edges in
+  /// the final mesh is kept; 0 never repeats it.
   double foldWeight = 0.1;
   PostProcessOptions post;                 ///< delta_s = 0.05
   /// Boundary preservation (Section 4.1): closeness weight factor on boundary samples, and the
@@ -80,8 +81,8 @@ struct PipelineResult {
   SeamSnapReport snap;                ///< of the last round
   double edgeLength = 0.0;            ///< l* used (normalised)
   int rounds = 1;                     ///< optimisation rounds made
-  bool foldTermUsed = false;          ///< the optimisation was repeated with the fold term
-  int foldedPatches = 0;              ///< patches folded over after the (last) optimisation
+  bool foldTermUsed = false;          ///< the result of the repeat with the fold term was kept
+  int foldedPatches = 0;              ///< patches whose tessellation folds (in the result kept)
   RunStatistics stats;
   PatchLayout layout;                 ///< the segmentation (whole surface), when run from one
   SymmetryDetection symmetry;         ///< the plane used, if any

@@ -21,6 +21,25 @@ int QuadMesh::numFixedRows() const {
   return static_cast<int>(rows.size());
 }
 
+int foldedEdges(const QuadMesh& mesh) {
+  auto normal = [&](int f) -> Vec3 {
+    const auto& q = mesh.faces[f];
+    const Vec3 a = mesh.vertices.row(q[2]) - mesh.vertices.row(q[0]);
+    const Vec3 b = mesh.vertices.row(q[3]) - mesh.vertices.row(q[1]);
+    return a.cross(b);
+  };
+  std::map<std::pair<int, int>, std::vector<int>> edgeFaces;
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 4];
+      edgeFaces[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(f));
+    }
+  int n = 0;
+  for (const auto& [e, fs] : edgeFaces)
+    if (fs.size() == 2 && normal(fs[0]).dot(normal(fs[1])) < 0) ++n;
+  return n;
+}
+
 std::vector<std::array<int, 2>> seamEdges(const QuadMesh& mesh) {
   std::map<std::pair<int, int>, std::vector<int>> edgeFaces;
   for (size_t f = 0; f < mesh.faces.size(); ++f)

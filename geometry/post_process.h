@@ -86,6 +86,9 @@ Result<QuadMesh> postProcess(const PatchAssembly& assembly, const SideCounts& co
                              const std::vector<PatchGrid>& grids,
                              const PostProcessOptions& options = {});
 
+/// Interior edges of the quad mesh whose two faces have opposite normals (a fold).
+int foldedEdges(const QuadMesh& mesh);
+
 /// Edges of the quad mesh that lie on former seams (both ends merged and the edge on a patch
 /// side), as vertex pairs.
 std::vector<std::array<int, 2>> seamEdges(const QuadMesh& mesh);

@@ -123,6 +123,7 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["largest_gap"] = s.largestGap;
   j["fold_term_used"] = s.foldTermUsed;
   j["folded_patches"] = s.foldedPatches;
+  j["folded_edges"] = s.foldedEdges;
   j["transition_rounds"] = s.transitionRounds;
   j["transition_converged"] = s.transitionConverged;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();

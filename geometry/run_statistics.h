@@ -28,10 +28,11 @@ struct RunStatistics {
   double maxDeviation = 0.0;   ///< result to input, largest, relative to the bbox diagonal
   double maxKinkDeg = 0.0;     ///< largest kink across a former seam (see maxKinkDegrees)
   double largestGap = 0.0;     ///< of the optimised patches before snapping, relative to diag
-  /// The optimisation was repeated with the fold term because a profile folded over, and the
-  /// patches still folded after it (0 unless something is wrong).
+  /// The optimisation was repeated with the fold term because a profile folded over, and that
+  /// result was kept (fewer folded edges); the patches whose tessellation folds in the result.
   bool foldTermUsed = false;
   int foldedPatches = 0;
+  int foldedEdges = 0;         ///< edges of the final mesh between faces of opposite normals
   int transitionRounds = 0;    ///< growth rounds of the post-processing (Section 3.6, Step 4)
   bool transitionConverged = false;  ///< Step 4 ended because every vertex passed delta_s
   std::vector<std::pair<std::string, double>> stages;  ///< seconds per stage, in order

@@ -86,12 +86,13 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
                                          "t_seconds", "rms_deviation", "max_deviation",
                                          "max_kink_deg", "largest_gap", "fold_term_used",
-                                         "folded_patches", "transition_rounds",
+                                         "folded_patches", "folded_edges", "transition_rounds",
                                          "transition_converged", "stages"}));
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_TRUE(rep["transition_converged"].is_boolean());
   EXPECT_GE(rep["transition_rounds"].get<int>(), 0);
   EXPECT_GE(rep["largest_gap"].get<double>(), 0.0);
+  EXPECT_EQ(rep["folded_edges"].get<int>(), 0);
   EXPECT_GT(rep["stages"].size(), 5u);
   // Recount from quadmesh.obj.
   PolygonSoup q = readObjIndependently(dir.file("out/quadmesh.obj"));

@@ -35,8 +35,8 @@ double inputDiscretisationError(const testing::C1LayoutCase& c) {
 // Item 8: on exact C1 assemblies, n_t <= 2% of n_f and the optimised patches' largest gap below
 // 1e-3 of the diagonal; rows congruent; one seamless mesh.
 // compas__hypar (../shared, skipped without it): one patch's profile doubled back after the
-// optimisation (33 folded edges); the pipeline detects it and optimises again with the fold
-// term: no two faces of a row line with opposite normals remain.
+// optimisation (33 folded edges); the pipeline detects it, optimises again with the fold term and
+// keeps that result: no two faces of the final mesh with opposite normals remain.
 TEST(Pipeline, AFoldedProfileIsOptimisedAgainWithTheFoldTerm) {
   const std::string shared = testing::sharedDir();
   if (shared.empty()) GTEST_SKIP() << "../shared is absent";
@@ -47,12 +47,14 @@ TEST(Pipeline, AFoldedProfileIsOptimisedAgainWithTheFoldTerm) {
   EXPECT_TRUE(res->foldTermUsed);
   EXPECT_EQ(res->foldedPatches, 0);
   EXPECT_TRUE(foldedPatches(res->grids).empty());
+  EXPECT_EQ(res->stats.foldedEdges, 0);
   PipelineOptions never;
   never.foldWeight = 0;
   auto plain = runPipeline(input.value(), never);
   ASSERT_TRUE(plain.isOk()) << plain.status().message();
   EXPECT_FALSE(plain->foldTermUsed);
   EXPECT_GT(plain->foldedPatches, 0) << "the case no longer folds: the test needs another input";
+  EXPECT_GT(plain->stats.foldedEdges, 0);
 }
 
 TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
