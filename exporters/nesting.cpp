@@ -123,6 +123,12 @@ class Nester {
       return prep_[a.shape].hullArea > prep_[b.shape].hullArea;
     });
     mixedSheets(rest, r);
+    return finished(std::move(r));
+  }
+
+ private:
+  /// The placements in sheet, shape, instance order and each sheet's part area.
+  NestingResult finished(NestingResult r) const {
     std::sort(r.placements.begin(), r.placements.end(),
               [](const NestPlacement& a, const NestPlacement& b) {
                 return std::tie(a.sheet, a.shape, a.instance) <
@@ -133,7 +139,6 @@ class Nester {
     return r;
   }
 
- private:
   /// Parts per sheet on average over the instances, by inflated hull area.
   double partsPerSheet() const {
     double sum = 0.0;
@@ -222,14 +227,7 @@ class Nester {
       at->x += b.w + o_.spacing;
     }
     r.numSheets = static_cast<int>(sheetTop.size());
-    std::sort(r.placements.begin(), r.placements.end(),
-              [](const NestPlacement& a, const NestPlacement& b) {
-                return std::tie(a.sheet, a.shape, a.instance) <
-                       std::tie(b.sheet, b.shape, b.instance);
-              });
-    r.sheetPartArea.assign(r.numSheets, 0.0);
-    for (const auto& p : r.placements) r.sheetPartArea[p.sheet] += prep_[p.shape].area;
-    return r;
+    return finished(std::move(r));
   }
 
   /// A full sheet of one class: the placements of its copies (sheet and instance unset), or
