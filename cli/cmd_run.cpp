@@ -115,7 +115,7 @@ int runCommand(const RunOpts& o) {
   const InputSurface& input = in.value();
   Status st = writeLayoutFiles(tmp, res->layout, input.transform);
   if (st) st = writeQuadMesh(tmp + "/quadmesh.obj", res->mesh, input.transform);
-  if (st) st = writePatchesJson(tmp + "/patches.json", res->assembly, res->counts, input.transform);
+  if (st) st = writePatchesJson(tmp + "/patches.json", res->assembly, res->grids, input.transform);
   if (st) st = writeTessellations(tmp + "/patches_tessellated.obj", res->grids, input.transform);
   if (st) st = writeConfigJson(tmp + "/config.json", cfg);
   if (st) st = writeInputJson(tmp + "/input.json", o.mesh, input, isCadFile(o.mesh) ? &cad : nullptr);

@@ -385,6 +385,10 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("tessellation.snap_tolerance", "impl.",
                    "profile seams with a smaller gap (fraction of l*) are closed exactly",
                    REF(double, pipeline.snapTolerance), 0, 1, false));
+  v.push_back(integer("tessellation.row_alignment_rounds", "impl.",
+                      "rounds moving each patch's rows along its profile to meet the seam "
+                      "counterparts (u stays uniform; 0: uniform v as in the paper)",
+                      REF(int, pipeline.rowAlignmentRounds), 0, 1000));
   // -------------------------------------------------------------------- post-processing
   v.push_back(real("post_processing.delta_s", "3.6, 4.1",
                    "delta_s: smoothness threshold, relative to the local edge length",

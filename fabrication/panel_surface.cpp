@@ -277,7 +277,7 @@ Status buildPanelSurfaces(const QuadTopology& topo, const FabricationInput& inpu
       patch.axisPoint *= mmPerUnit;
       patch.profile.controlPoints() *= mmPerUnit;
       const int j = input.faceRow[f];
-      const double vA = static_cast<double>(j) / rp->nV, vB = static_cast<double>(j + 1) / rp->nV;
+      const double vA = rp->rowV(j), vB = rp->rowV(j + 1);
       PanelSurface& s = panel.surface;
       s.cornerUV.assign(4, Vec2::Zero());
       for (int k = 0; k < 4; ++k) {

@@ -1,5 +1,6 @@
 #include "fabrication/run_input.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -87,6 +88,19 @@ Result<std::vector<RunPatch>> readPatches(const std::string& path) {
     if (rp.nU <= 0 || rp.nV <= 0)
       return Status::invalidInput(path + ": patch " + std::to_string(rp.id) +
                                   " has non-positive n_u or n_v");
+    if (p.contains("v_rows")) {
+      const auto& vr = p.at("v_rows");
+      bool ok = vr.is_array() && static_cast<int>(vr.size()) == rp.nV + 1;
+      for (size_t j = 0; ok && j < vr.size(); ++j) {
+        ok = vr[j].is_number() && std::isfinite(vr[j].get<double>());
+        if (ok) rp.vRows.push_back(vr[j].get<double>());
+        if (ok && j > 0) ok = rp.vRows[j] > rp.vRows[j - 1];
+      }
+      if (ok) ok = rp.vRows.front() == 0.0 && rp.vRows.back() == 1.0;
+      if (!ok)
+        return Status::invalidInput(path + ": patch " + std::to_string(rp.id) +
+                                    " has v_rows that are not n_v + 1 increasing numbers from 0 to 1");
+    }
     out.push_back(std::move(rp));
   }
   return out;
@@ -194,7 +208,9 @@ PolygonSoup tessellatePatches(const std::vector<RunPatch>& patches, double merge
     return v;
   };
   for (const auto& rp : patches) {
-    const MatX3 G = rp.patch.grid(rp.nU, rp.nV);
+    std::vector<double> v(rp.nV + 1);
+    for (int j = 0; j <= rp.nV; ++j) v[j] = rp.rowV(j);
+    const MatX3 G = rp.patch.grid(rp.nU, v);
     const int cols = periodicU ? rp.nU : rp.nU + 1;
     std::vector<int> id((rp.nV + 1) * cols);
     for (int j = 0; j <= rp.nV; ++j)
@@ -233,6 +249,7 @@ Status writeRunDirectory(const std::string& dir, const PolygonSoup& quadMesh,
       p["profile_control_points"].push_back({cp(i, 0), cp(i, 1), cp(i, 2)});
     p["n_u"] = rp.nU;
     p["n_v"] = rp.nV;
+    if (!rp.vRows.empty()) p["v_rows"] = rp.vRows;
     j["patches"].push_back(p);
   }
   const std::string text = j.dump(2);

@@ -17,6 +17,12 @@ struct RunPatch {
   RotationalPatch patch;  ///< P(u, v), u along the arc, v along the profile
   int nU = 0;             ///< columns (faces along the arc)
   int nV = 0;             ///< rows
+  /// The rows' profile parameters v_0 = 0 < ... < v_nV = 1 (`v_rows`; uniform j / nV if absent).
+  std::vector<double> vRows;
+  /// v of row line j (0..nV).
+  double rowV(int j) const {
+    return vRows.empty() ? static_cast<double>(j) / nV : vRows[static_cast<size_t>(j)];
+  }
 };
 
 /// A quad mesh with its rows: faceRow / facePatch from the `g row_<patch>_<row>` groups (-1 for

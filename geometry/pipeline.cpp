@@ -68,6 +68,10 @@ double defaultEdgeLength(const TriMesh& mesh, int targetFaces) {
   return std::sqrt(area / std::max(1, targetFaces));
 }
 
+// A final mesh from aligned rows with a larger seam kink than this is compared with the one from
+// uniform rows.
+constexpr double kAlignedKinkLimitDeg = 5.0;
+
 void retargetToMesh(PatchAssembly& as, const QuadMesh& mesh, const std::vector<PatchGrid>& grids) {
   TargetSurface t;
   t.vertices = mesh.vertices;
@@ -162,11 +166,33 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       res.counts = std::move(counts.value());
       res.grids = tessellate(as, res.counts);
       res.foldedPatches = static_cast<int>(foldedPatches(res.grids).size());
+      std::vector<PatchGrid> uniform;
+      if (options.rowAlignmentRounds > 0) {
+        uniform = res.grids;
+        alignRows(as, res.counts, res.grids, options.rowAlignmentRounds);
+      }
       tessSeconds += tsw.lap();
       reportProgress(progress, "post_processing", round / rounds);
       auto qm = postProcess(as, res.counts, res.grids, po);
       if (!qm) return qm.status();
       res.mesh = std::move(qm.value());
+      // Aligned rows narrow the transition region. Where the patches meet at an angle that can
+      // leave a fold or a crease in it (measured on a 4 x 3 grid layout of the dome: a 20-degree
+      // kink at a seam, under 5 degrees with uniform rows; on compas__hypar, 42 folded edges
+      // against none): then the uniform rows are post-processed too, and the mesh with fewer
+      // folded edges, then the smaller kink, is kept.
+      const int alignedFolds = uniform.empty() ? 0 : foldedEdges(res.mesh);
+      const double alignedKink = uniform.empty() ? 0.0 : maxKinkDegrees(res.mesh);
+      if (!uniform.empty() && (alignedFolds > 0 || alignedKink > kAlignedKinkLimitDeg)) {
+        auto plain = postProcess(as, res.counts, uniform, po);
+        if (!plain) return plain.status();
+        const int plainFolds = foldedEdges(plain.value());
+        if (plainFolds < alignedFolds ||
+            (plainFolds == alignedFolds && maxKinkDegrees(plain.value()) < alignedKink)) {
+          res.grids = std::move(uniform);
+          res.mesh = std::move(plain.value());
+        }
+      }
       postSeconds += tsw.lap();
       return Status::ok();
     };

@@ -29,9 +29,16 @@ Vec3 RotationalPatch::normal(double u, double v) const {
 }
 
 MatX3 RotationalPatch::grid(int nu, int nv) const {
+  std::vector<double> v(nv + 1);
+  for (int j = 0; j <= nv; ++j) v[j] = static_cast<double>(j) / nv;
+  return grid(nu, v);
+}
+
+MatX3 RotationalPatch::grid(int nu, const std::vector<double>& v) const {
+  const int nv = static_cast<int>(v.size()) - 1;
   MatX3 G((nu + 1) * (nv + 1), 3);
   for (int j = 0; j <= nv; ++j) {
-    Vec3 q = profile.eval(static_cast<double>(j) / nv) - axisPoint;
+    Vec3 q = profile.eval(v[j]) - axisPoint;
     for (int i = 0; i <= nu; ++i) {
       Mat3 R = rotationAbout(axisDir, angle(static_cast<double>(i) / nu));
       G.row(j * (nu + 1) + i) = (axisPoint + R * q).transpose();

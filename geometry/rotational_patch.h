@@ -2,6 +2,8 @@
 // An untrimmed rotational patch (paper Section 1, Fig. 2): a profile curve swept by a rotation
 // about an axis, over the rectangle (u, v) in [0, 1]^2, u along the arc, v along the profile.
 
+#include <vector>
+
 #include <Eigen/Geometry>
 
 #include "geometry/bspline.h"
@@ -34,6 +36,8 @@ struct RotationalPatch {
 
   /// Samples on the uniform grid u_i = i / nu, v_j = j / nv: row j * (nu + 1) + i.
   MatX3 grid(int nu, int nv) const;
+  /// Samples at u_i = i / nu and the given rows v_0 < ... < v_nv: row j * (nu + 1) + i.
+  MatX3 grid(int nu, const std::vector<double>& v) const;
 
   /// The rigid motion (R, t), x -> R x + t, that takes the point at (u, v) to (u + deltaU, v) for
   /// every (u, v): the rotation about the axis by deltaU * sweep().

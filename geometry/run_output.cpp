@@ -82,8 +82,8 @@ Status writeTessellations(const std::string& path, const std::vector<PatchGrid>&
                   "rotpatch run: the patch tessellations before merging");
 }
 
-Status writePatchesJson(const std::string& path, const PatchAssembly& as, const SideCounts& counts,
-                        const Normalization& n) {
+Status writePatchesJson(const std::string& path, const PatchAssembly& as,
+                        const std::vector<PatchGrid>& grids, const Normalization& n) {
   nlohmann::ordered_json patches = nlohmann::ordered_json::array();
   for (int p = 0; p < as.numPatches(); ++p) {
     const RotationalPatch& rp = as.patches[p];
@@ -97,8 +97,9 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& as, const 
     j["angle0"] = rp.angle0;
     j["angle1"] = rp.angle1;
     j["profile_control_points"] = ctrl;
-    j["n_u"] = counts.nu[p];
-    j["n_v"] = counts.nv[p];
+    j["n_u"] = grids[p].nu;
+    j["n_v"] = grids[p].nv;
+    j["v_rows"] = grids[p].v;
     patches.push_back(j);
   }
   nlohmann::ordered_json root;

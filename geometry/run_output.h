@@ -24,9 +24,9 @@ Status writeQuadMesh(const std::string& path, const QuadMesh& mesh, const Normal
 Status writeTessellations(const std::string& path, const std::vector<PatchGrid>& grids,
                           const Normalization& transform);
 /// DIR/patches.json: per patch its axis (point and unit direction), angle range (radians),
-/// profile control points (input units) and n_u, n_v.
+/// profile control points (input units), n_u, n_v and the rows' profile parameters v_rows.
 Status writePatchesJson(const std::string& path, const PatchAssembly& assembly,
-                        const SideCounts& counts, const Normalization& transform);
+                        const std::vector<PatchGrid>& grids, const Normalization& transform);
 
 /// DIR/report.json: the keys n_p, n_f, k_f, n_t, r, E_c, E_g, E_n, t_seconds, rms_deviation,
 /// max_deviation, max_kink_deg, largest_gap, fold_term_used, folded_patches, folded_edges,

@@ -230,9 +230,127 @@ std::vector<PatchGrid> tessellate(const PatchAssembly& as, const SideCounts& cou
     PatchGrid& g = grids[p];
     g.nu = counts.nu[p];
     g.nv = counts.nv[p];
-    g.points = as.patches[p].grid(g.nu, g.nv);
+    g.v.resize(g.nv + 1);
+    for (int j = 0; j <= g.nv; ++j) g.v[j] = static_cast<double>(j) / g.nv;
+    g.points = as.patches[p].grid(g.nu, g.v);
   }
   return grids;
+}
+
+namespace {
+
+// The v in [lo, hi] of the point of the profile side (u fixed) closest to x (golden section).
+double closestRowParameter(const RotationalPatch& patch, double u, const Vec3& x, double lo,
+                           double hi) {
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  auto f = [&](double v) { return (patch.point(u, v) - x).squaredNorm(); };
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  double fa = f(a), fb = f(b);
+  for (int it = 0; it < 80 && hi - lo > 1e-15; ++it) {
+    if (fa < fb) {
+      hi = b; b = a; fb = fa; a = hi - g * (hi - lo); fa = f(a);
+    } else {
+      lo = a; a = b; fa = fb; b = lo + g * (hi - lo); fb = f(b);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+void alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<PatchGrid>& grids,
+               int rounds) {
+  // Counterparts this close (normalised units) already coincide: their row does not move.
+  const double kClosedSeam = 1e-11;
+  const int np = as.numPatches();
+  const int nc = static_cast<int>(as.contacts.size());
+  std::vector<std::array<std::array<int, 3>, 2>> where(nc);
+  for (int p = 0; p < np; ++p)
+    for (int k = 0; k < 4; ++k) {
+      const auto& entries = counts.partition[p][k].entries;
+      for (size_t e = 0; e < entries.size(); ++e)
+        if (entries[e].contact >= 0)
+          where[entries[e].contact][entries[e].end] = {p, k, static_cast<int>(e)};
+    }
+  for (int round = 0; round < rounds; ++round) {
+    // Per patch and row: the summed wanted displacement of v and the number of wishes.
+    std::vector<std::vector<double>> want(np), wishes(np);
+    std::vector<std::vector<char>> pinned(np);
+    for (int p = 0; p < np; ++p) {
+      want[p].assign(grids[p].nv + 1, 0.0);
+      wishes[p].assign(grids[p].nv + 1, 0.0);
+      pinned[p].assign(grids[p].nv + 1, 0);
+    }
+    double largest = 0.0;
+    for (int c = 0; c < nc; ++c) {
+      const SideContact& ct = as.contacts[c];
+      const int n = counts.count[where[c][0][0]][where[c][0][1]][where[c][0][2]];
+      for (int end = 0; end < 2; ++end) {
+        const auto [p, k, e] = where[c][end];
+        if (isArcSide(k)) continue;
+        const auto [q, kq, eq] = where[c][1 - end];
+        const SidePiece& mine = end == 0 ? ct.a : ct.b;
+        const SidePiece& other = end == 0 ? ct.b : ct.a;
+        const int sp = counts.entryStart(p, k, e), sq = counts.entryStart(q, kq, eq);
+        const PatchGrid& g = grids[p];
+        const double u = k == 1 ? 1.0 : 0.0;
+        for (int m = 0; m <= n; ++m) {
+          const int ip = mine.t0 <= mine.t1 ? sp + m : sp + n - m;
+          const int iq = other.t0 <= other.t1 ? sq + m : sq + n - m;
+          const int j = k == 1 ? ip : g.nv - ip;
+          if (j == 0 || j == g.nv) continue;
+          const Vec3 x = grids[q].points.row(grids[q].sideIndex(kq, iq)).transpose();
+          const Vec3 here = g.points.row(g.sideIndex(k, ip)).transpose();
+          if ((x - here).norm() < kClosedSeam) {
+            pinned[p][j] = 1;  // a closed seam stays closed
+            continue;
+          }
+          const double v = closestRowParameter(as.patches[p], u, x, g.v[j - 1], g.v[j + 1]);
+          want[p][j] += v - g.v[j];
+          wishes[p][j] += 1;
+          largest = std::max(largest, std::abs(v - g.v[j]));
+        }
+      }
+    }
+    if (largest < 1e-12) break;
+    for (int p = 0; p < np; ++p) {
+      PatchGrid& g = grids[p];
+      // Wanted displacement per row; rows without wishes interpolate linearly (0 at the ends).
+      std::vector<double> d(g.nv + 1, 0.0);
+      std::vector<int> known{0};
+      for (int j = 1; j < g.nv; ++j)
+        if (pinned[p][j] || wishes[p][j] > 0) {
+          d[j] = pinned[p][j] ? 0.0 : 0.5 * want[p][j] / wishes[p][j];
+          known.push_back(j);
+        }
+      known.push_back(g.nv);
+      for (size_t a = 0; a + 1 < known.size(); ++a)
+        for (int j = known[a] + 1; j < known[a + 1]; ++j) {
+          const double f = static_cast<double>(j - known[a]) / (known[a + 1] - known[a]);
+          d[j] = (1 - f) * d[known[a]] + f * d[known[a + 1]];
+        }
+      // Keep every row spacing within a factor of 2 of the uniform one.
+      const double minGap = 0.5 / g.nv, maxGap = 2.0 / g.nv;
+      for (double scale = 1.0; scale > 1e-3; scale *= 0.5) {
+        std::vector<double> v(g.v);
+        for (int j = 1; j < g.nv; ++j) v[j] += scale * d[j];
+        bool ok = true;
+        for (int j = 0; j < g.nv && ok; ++j) ok = v[j + 1] - v[j] >= minGap && v[j + 1] - v[j] <= maxGap;
+        if (ok) {
+          g.v = v;
+          break;
+        }
+      }
+    }
+    if (as.symmetry.enabled)
+      for (int p = 0; p < np; ++p) {
+        const int q = as.symmetry.mirrorOf[p];
+        if (q > p && grids[q].nv == grids[p].nv)
+          for (int j = 0; j <= grids[p].nv; ++j)
+            grids[p].v[j] = grids[q].v[j] = 0.5 * (grids[p].v[j] + grids[q].v[j]);
+      }
+    for (int p = 0; p < np; ++p) grids[p].points = as.patches[p].grid(grids[p].nu, grids[p].v);
+  }
 }
 
 void alignJunctionsToCounts(PatchAssembly& as, const SideCounts& counts) {

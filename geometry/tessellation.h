@@ -51,6 +51,8 @@ Result<SideCounts> computeSideCounts(const PatchAssembly& assembly,
 struct PatchGrid {
   int nu = 0;
   int nv = 0;
+  /// The rows' profile parameters v_0 = 0 < v_1 < ... < v_nv = 1 (uniform unless aligned).
+  std::vector<double> v;
   MatX3 points;
   int index(int i, int j) const { return j * (nu + 1) + i; }
   /// The grid index of position m (0..n) along side `side` (0 at corner `side`).
@@ -59,6 +61,13 @@ struct PatchGrid {
 
 /// Tessellates every patch with the counts (Section 3.5).
 std::vector<PatchGrid> tessellate(const PatchAssembly& assembly, const SideCounts& counts);
+
+/// Moves the rows of each patch along its profile (the v_j of PatchGrid; u stays uniform, so
+/// the faces of a row stay congruent) so that the vertices on profile sides meet their
+/// counterparts across the seams: each row goes halfway to the closest point of its counterparts
+/// on the side, rows without a counterpart follow their neighbours, for `rounds` rounds.
+void alignRows(const PatchAssembly& assembly, const SideCounts& counts,
+               std::vector<PatchGrid>& grids, int rounds = 20);
 
 /// Patches whose tessellation folds over along the profile: two faces adjacent across a row line
 /// (same i, rows j and j + 1) with opposite normals, as when a profile doubles back. The patches

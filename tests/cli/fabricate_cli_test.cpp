@@ -19,9 +19,10 @@ using testing::TempDir;
 
 std::string cli() { return "'" + testing::cliPath() + "'"; }
 
-/// A `rotpatch run` directory of one exact patch (metres).
-void writeRun(const std::string& dir) {
+/// A `rotpatch run` directory of one exact patch (metres), its rows at `vRows` (uniform if empty).
+void writeRun(const std::string& dir, const std::vector<double>& vRows = {}) {
   fabrication::RunPatch rp;
+  rp.vRows = vRows;
   rp.id = 0;
   rp.nU = 6;
   rp.nV = 3;
@@ -73,6 +74,44 @@ TEST(CliFabricate, WritesFabdirAndVerifies) {
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.out.find("violation:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(forged), std::string::npos) << r.out;
+}
+
+// Rows placed along the profile (patches.json v_rows, as `rotpatch run` aligns them): the
+// rotational panels are the pieces between those rows; rows read as uniform instead would put
+// the faces off their patch, and v_rows out of order are bad input.
+TEST(CliFabricate, RowsAtTheirProfileParameters) {
+  TempDir tmp;
+  writeRun(tmp.file("run"), {0.0, 0.15, 0.7, 1.0});
+  CommandResult r = testing::runCommand(cli() + " fabricate run --out fab --units m --panels rotational",
+                                        tmp.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  nlohmann::json j;
+  {
+    std::ifstream in(tmp.file("fab/parts.json"));
+    in >> j;
+  }
+  int panelClasses = 0;
+  for (const auto& c : j["classes"]) panelClasses += c["kind"] == "panel";
+  EXPECT_EQ(panelClasses, 3);
+  // The same mesh with the v_rows taken away: its faces are not the uniform rows' pieces.
+  nlohmann::json pj;
+  {
+    std::ifstream in(tmp.file("run/patches.json"));
+    in >> pj;
+  }
+  pj["patches"][0].erase("v_rows");
+  testing::writeText(tmp.file("run/patches.json"), pj.dump());
+  r = testing::runCommand(cli() + " fabricate run --out fab2 --units m --panels rotational",
+                          tmp.path().string());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("is not on its patch"), std::string::npos) << r.err;
+  pj["patches"][0]["v_rows"] = {0.0, 0.7, 0.15, 1.0};
+  testing::writeText(tmp.file("run/patches.json"), pj.dump());
+  r = testing::runCommand(cli() + " fabricate run --out fab3 --units m", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("v_rows"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("fab3")));
 }
 
 TEST(CliFabricate, BadInputIsExitCode2AndWritesNothing) {

@@ -125,7 +125,7 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_LE(rep["rms_deviation"].get<double>(), rep["max_deviation"].get<double>());
   EXPECT_LT(rep["max_deviation"].get<double>(), 0.05);
   // patches.json reproduces the fixed faces' corners (docs/formats.md): face (i, j) of patch id
-  // has corner P(i / n_u, j / n_v).
+  // has corner P(i / n_u, v_rows[j]), v_rows increasing from 0 to 1.
   nlohmann::json pj = readJson(dir.file("out/patches.json"));
   EXPECT_EQ(static_cast<int>(pj["patches"].size()), rep["n_p"].get<int>());
   std::vector<Vec3> corners;
@@ -141,9 +141,14 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
       ctrl.row(i) = v3(p["profile_control_points"][i]).transpose();
     rp.profile = CubicBSpline(ctrl);
     const int nu = p["n_u"], nv = p["n_v"];
+    const std::vector<double> vRows = p["v_rows"];
+    ASSERT_EQ(static_cast<int>(vRows.size()), nv + 1);
+    EXPECT_EQ(vRows.front(), 0.0);
+    EXPECT_EQ(vRows.back(), 1.0);
+    for (int j = 0; j < nv; ++j) EXPECT_LT(vRows[j], vRows[j + 1]);
     for (int j = 0; j <= nv; ++j)
       for (int i = 0; i <= nu; ++i)
-        corners.push_back(rp.point(static_cast<double>(i) / nu, static_cast<double>(j) / nv));
+        corners.push_back(rp.point(static_cast<double>(i) / nu, vRows[j]));
   }
   int unmatched = 0;
   for (size_t f = 0; f < q.faces.size(); ++f) {

@@ -145,5 +145,82 @@ TEST(Tessellation, AlignJunctionsPutsTheJunctionAtTheTessellationVertex) {
   EXPECT_DOUBLE_EQ(as.contacts[2].a.t0, 0.0);
 }
 
+// Largest distance between the vertices of two tessellations that the seams identify (as the
+// merge of Section 3.6 pairs them), and the contacts' count of profile pieces.
+double largestSeamMismatch(const PatchAssembly& as, const SideCounts& sc,
+                           const std::vector<PatchGrid>& grids, int* profilePieces = nullptr) {
+  double worst = 0.0;
+  int profiles = 0;
+  for (size_t c = 0; c < as.contacts.size(); ++c) {
+    std::array<std::array<int, 3>, 2> where{};
+    for (int p = 0; p < as.numPatches(); ++p)
+      for (int k = 0; k < 4; ++k)
+        for (size_t e = 0; e < sc.partition[p][k].entries.size(); ++e)
+          if (sc.partition[p][k].entries[e].contact == static_cast<int>(c))
+            where[sc.partition[p][k].entries[e].end] = {p, k, static_cast<int>(e)};
+    const SideContact& ct = as.contacts[c];
+    const auto [pa, ka, ea] = where[0];
+    const auto [pb, kb, eb] = where[1];
+    profiles += !isArcSide(ka) + !isArcSide(kb);
+    const int n = sc.count[pa][ka][ea];
+    const int sa = sc.entryStart(pa, ka, ea), sb = sc.entryStart(pb, kb, eb);
+    for (int m = 0; m <= n; ++m) {
+      const int ia = ct.a.t0 <= ct.a.t1 ? sa + m : sa + n - m;
+      const int ib = ct.b.t0 <= ct.b.t1 ? sb + m : sb + n - m;
+      worst = std::max(worst, (grids[pa].points.row(grids[pa].sideIndex(ka, ia)) -
+                               grids[pb].points.row(grids[pb].sideIndex(kb, ib)))
+                                  .norm());
+    }
+  }
+  if (profilePieces) *profilePieces = profiles;
+  return worst;
+}
+
+// alignRows: on an exact C1 assembly the seams are closed and nothing moves; after the rows of
+// one patch are displaced along its profile, the alignment brings the seams back together while
+// u stays uniform (rows congruent along the arc) and the rows stay in order.
+TEST(Tessellation, AlignRowsClosesSeamsAlongTheProfiles) {
+  for (unsigned motion : {5u, 13u}) {
+    SCOPED_TRACE(motion);
+    auto c = testing::makeC1Case(examples::c1Canopy(), 3000, 2, motion);
+    TessellationOptions o;
+    o.edgeLength = 0.03 * c.diagonal;
+    auto sc = computeSideCounts(c.assembly, o);
+    ASSERT_TRUE(sc.isOk());
+    auto grids = tessellate(c.assembly, sc.value());
+    int profilePieces = 0;
+    const double exact = largestSeamMismatch(c.assembly, sc.value(), grids, &profilePieces);
+    ASSERT_GT(profilePieces, 0) << "the case needs seams along profiles";
+    EXPECT_LT(exact, 1e-12 * c.diagonal);
+    std::vector<PatchGrid> same = grids;
+    alignRows(c.assembly, sc.value(), same);
+    for (size_t p = 0; p < grids.size(); ++p) EXPECT_EQ(same[p].v, grids[p].v) << "patch " << p;
+    // Displace the rows of the middle patch: v -> v + 0.3 v (1 - v).
+    PatchGrid& g = grids[1];
+    for (double& v : g.v) v += 0.3 * v * (1 - v);
+    g.points = c.assembly.patches[1].grid(g.nu, g.v);
+    const double displaced = largestSeamMismatch(c.assembly, sc.value(), grids);
+    EXPECT_GT(displaced, 1e-2 * c.diagonal);
+    alignRows(c.assembly, sc.value(), grids, 60);
+    EXPECT_LT(largestSeamMismatch(c.assembly, sc.value(), grids), 1e-9 * c.diagonal)
+        << "displaced by " << displaced / c.diagonal << " of the diagonal";
+    for (size_t p = 0; p < grids.size(); ++p) {
+      const PatchGrid& q = grids[p];
+      EXPECT_EQ(q.v.front(), 0.0);
+      EXPECT_EQ(q.v.back(), 1.0);
+      for (int j = 0; j < q.nv; ++j) EXPECT_LT(q.v[j], q.v[j + 1]);
+      Mat3 R;
+      Vec3 t;
+      c.assembly.patches[p].arcStep(1.0 / q.nu, R, t);
+      for (int j = 0; j <= q.nv; ++j)
+        for (int i = 0; i < q.nu; ++i) {
+          const Vec3 a = q.points.row(q.index(i, j)).transpose();
+          const Vec3 b = q.points.row(q.index(i + 1, j)).transpose();
+          EXPECT_LT((R * a + t - b).norm(), 1e-12 * c.diagonal);
+        }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rotpatch
