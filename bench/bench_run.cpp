@@ -157,27 +157,32 @@ int main(int argc, char** argv) {
   }
   // Issue 4, deliverable 9 asks for r >= 0.5 with the largest deviation under 1% of the diagonal
   // on the generated free-form surfaces: how r and the deviations trade off against eps_s (the
-  // default 0.0025 first), one run each.
+  // default 0.0025 first), with and without boundary preservation (Section 4.1), one run each.
   std::printf("\nbench_run: the free-form surfaces against eps_s (delta_b threshold of the "
-              "segmentation), other options default, one run each\n");
+              "segmentation), with --preserve-boundary (pb) or not, other options default, one "
+              "run each\n");
   std::printf("%-34s %9s %4s %6s %5s %5s %6s %9s %9s %7s %8s\n", "input", "eps_s", "n_p", "n_f", "k_f",
               "n_t", "r", "rms/diag", "max/diag", "kink", "t (s)");
   for (const Input& in : inputs) {
     if (in.name != "roof" && in.name != "dome" && in.name != "saddle") continue;
     if (!only.empty() && in.name.find(only) == std::string::npos) continue;
     if (!in.surface) continue;
-    for (double eps : {0.0025, 1e-4, 5e-5, 2e-5}) {
+    for (auto [eps, keepBoundary] : std::vector<std::pair<double, bool>>{
+             {0.0025, false}, {1e-4, false}, {1e-4, true}, {5e-5, false}, {5e-5, true},
+             {2e-5, false}, {2e-5, true}, {1.5e-5, true}}) {
       PipelineOptions o;
       o.segmentation.epsS = eps;
+      o.preserveBoundary = keepBoundary;
+      const std::string name = in.name + (keepBoundary ? " pb" : "");
       const auto t0 = std::chrono::steady_clock::now();
       auto res = runPipeline(in.surface.value(), o);
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!res) {
-        std::printf("%-34s %9.1e failed: %s\n", in.name.c_str(), eps, res.status().message().c_str());
+        std::printf("%-34s %9.1e failed: %s\n", name.c_str(), eps, res.status().message().c_str());
         continue;
       }
       const RunStatistics& st = res->stats;
-      std::printf("%-34s %9.1e %4d %6d %5d %5d %6.3f %9.2e %9.2e %7.2f %8.2f\n", in.name.c_str(), eps,
+      std::printf("%-34s %9.1e %4d %6d %5d %5d %6.3f %9.2e %9.2e %7.2f %8.2f\n", name.c_str(), eps,
                   st.np, st.nf, st.kf, st.nt, st.r, st.rmsDeviation, st.maxDeviation, st.maxKinkDeg, t);
       std::fflush(stdout);
     }

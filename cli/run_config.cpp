@@ -405,11 +405,15 @@ std::vector<ConfigOption> buildOptions() {
                    REF(double, pipeline.post.closeness), 0, kInf, false));
   // ---------------------------------------------------------------------------- options
   v.push_back(boolean("options.preserve_boundary", "4.1",
-                      "keep the boundary: larger closeness weights on it, its vertices fixed",
+                      "keep the boundary: larger closeness weights on it, its vertices kept on it",
                       REF(bool, pipeline.preserveBoundary), "--preserve-boundary"));
   v.push_back(real("options.boundary_weight", "4.1",
                    "closeness weight factor on boundary samples with preserve_boundary",
                    REF(double, pipeline.boundaryWeight), 0, kInf, true));
+  v.push_back(real("options.boundary_closeness", "impl.",
+                   "lambda pulling freed boundary vertices to the input's boundary curve with "
+                   "preserve_boundary (post-processing)",
+                   REF(double, pipeline.post.boundaryCloseness), 0, kInf, false));
   v.push_back(choice("options.symmetry", "4.1",
                      "global mirror symmetry: none, detected, or about the plane orthogonal to x, y, z",
                      REF(SymmetryMode, pipeline.symmetry),

@@ -135,9 +135,19 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
   ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(neighbours, free, X));
   FreeSystem s = freeSystem(neighbours, free, X);
   if (s.nf == 0) return Status::ok();
-  SpMat I(s.nf, s.nf);
-  I.setIdentity();
-  SpMat M = SpMat(s.A.transpose() * s.A) + closeness.lambda * I;
+  const bool pullBoundary = !closeness.onBoundary.empty() && closeness.closestOnBoundary &&
+                            closeness.boundaryLambda > 0;
+  auto onBoundary = [&](int v) { return pullBoundary && closeness.onBoundary[v] != 0; };
+  Eigen::VectorXd lambda(s.nf);
+  for (int v = 0; v < n; ++v)
+    if (free[v]) lambda[s.freeIndex[v]] = onBoundary(v) ? closeness.boundaryLambda : closeness.lambda;
+  SpMat W(s.nf, s.nf);
+  {
+    std::vector<Eigen::Triplet<double>> diag;
+    for (int i = 0; i < s.nf; ++i) diag.emplace_back(i, i, lambda[i]);
+    W.setFromTriplets(diag.begin(), diag.end());
+  }
+  SpMat M = SpMat(s.A.transpose() * s.A) + W;
   Eigen::SimplicialLDLT<SpMat> ldlt(M);
   if (ldlt.info() != Eigen::Success)
     return Status::notConverged("third-order smoothing: the linear system could not be solved");
@@ -146,8 +156,11 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
     if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
   for (int round = 0; round < closeness.rounds; ++round) {
     for (int v = 0; v < n; ++v)
-      if (free[v]) c.row(s.freeIndex[v]) = closeness.closest(X.row(v).transpose()).transpose();
-    const Eigen::MatrixXd d = ldlt.solve(closeness.lambda * (c - x0));
+      if (free[v])
+        c.row(s.freeIndex[v]) = (onBoundary(v) ? closeness.closestOnBoundary : closeness.closest)(
+                                    X.row(v).transpose())
+                                    .transpose();
+    const Eigen::MatrixXd d = ldlt.solve(lambda.asDiagonal() * (c - x0));
     if (ldlt.info() != Eigen::Success || !d.allFinite())
       return Status::notConverged("third-order smoothing: the linear system could not be solved");
     for (int v = 0; v < n; ++v)

@@ -30,6 +30,11 @@ struct SmoothingCloseness {
   std::function<Vec3(const Vec3&)> closest;  ///< the design's closest point (same units as X)
   double lambda = 0.0;
   int rounds = 3;
+  /// Vertices pulled instead to the design's boundary curve with weight boundaryLambda (boundary
+  /// preservation, Section 4.1): per vertex, empty for none.
+  std::vector<char> onBoundary;
+  std::function<Vec3(const Vec3&)> closestOnBoundary;
+  double boundaryLambda = 0.0;
 };
 
 /// smoothThirdOrder with closeness (see SmoothingCloseness); with lambda 0 or no closest-point

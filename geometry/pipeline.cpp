@@ -68,9 +68,41 @@ double defaultEdgeLength(const TriMesh& mesh, int targetFaces) {
   return std::sqrt(area / std::max(1, targetFaces));
 }
 
+namespace {
+
+// The closest point of the mesh's boundary edges (brute force: boundaries have a few hundred
+// edges and the post-processing asks for a few hundred points per solve); empty without a
+// boundary.
+std::function<Vec3(const Vec3&)> boundaryCurveClosest(const TriMesh& mesh) {
+  std::vector<std::array<Vec3, 2>> segments;
+  for (auto h : mesh.halfedges())
+    if (mesh.is_boundary(h))
+      segments.push_back({toEigen(mesh.point(mesh.from_vertex_handle(h))),
+                          toEigen(mesh.point(mesh.to_vertex_handle(h)))});
+  if (segments.empty()) return {};
+  return [segments = std::move(segments)](const Vec3& x) {
+    Vec3 best = segments[0][0];
+    double bestD = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : segments) {
+      const Vec3 ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      const Vec3 q = a + t * ab;
+      const double d = (q - x).squaredNorm();
+      if (d < bestD) {
+        bestD = d;
+        best = q;
+      }
+    }
+    return best;
+  };
+}
+
 // A final mesh from aligned rows with a larger seam kink than this is compared with the one from
 // uniform rows.
 constexpr double kAlignedKinkLimitDeg = 5.0;
+
+}  // namespace
 
 void retargetToMesh(PatchAssembly& as, const QuadMesh& mesh, const std::vector<PatchGrid>& grids) {
   TargetSurface t;
@@ -127,6 +159,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   const double diag = box.diagonal().norm();
   const TriangleSet inputSet(input.mesh);
   po.closest = [&inputSet](const Vec3& x) { return inputSet.closest(x).point; };
+  if (options.preserveBoundary) po.closestOnBoundary = boundaryCurveClosest(input.mesh);
   double totalOptimization = 0, totalTess = 0, totalPost = 0;
   Progress* progress = options.progress;
   const double rounds = options.iterate + 1.0;

@@ -65,14 +65,7 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
   UnionFind uf(total);
   // Where each contact's pieces sit in the side partitions.
   const int nc = static_cast<int>(as.contacts.size());
-  std::vector<std::array<std::array<int, 3>, 2>> where(nc);
-  for (int p = 0; p < np; ++p)
-    for (int k = 0; k < 4; ++k) {
-      const auto& entries = counts.partition[p][k].entries;
-      for (size_t e = 0; e < entries.size(); ++e)
-        if (entries[e].contact >= 0)
-          where[entries[e].contact][entries[e].end] = {p, k, static_cast<int>(e)};
-    }
+  const auto where = counts.contactEntries(nc);
   for (int c = 0; c < nc; ++c) {
     const SideContact& ct = as.contacts[c];
     const auto [pa, ka, ea] = where[c][0];
@@ -193,7 +186,7 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
   }
   auto mayFree = [&](int v) {
     if (faceCount[v] == 1 && qm.vertexBoundary[v]) return false;  // a corner of the surface
-    if (options.preserveBoundary && qm.vertexBoundary[v]) return false;
+    if (options.preserveBoundary && qm.vertexBoundary[v] && !options.closestOnBoundary) return false;
     return true;
   };
   std::vector<std::vector<int>> vertexFaces(nv);
@@ -285,14 +278,22 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
   }
   std::vector<bool> freeFlags(nv);
   SmoothingCloseness closeness{options.closest, options.closeness, options.closenessRounds};
-  if (as.symmetry.enabled && options.closest) {
+  if (options.preserveBoundary && options.closestOnBoundary) {
+    closeness.onBoundary = qm.vertexBoundary;
+    closeness.closestOnBoundary = options.closestOnBoundary;
+    closeness.boundaryLambda = options.boundaryCloseness;
+  }
+  if (as.symmetry.enabled) {
     // The mean of the design's closest point and its mirror image's: mirror-equivariant, so the
     // smoothing keeps the mesh symmetric on a design that is symmetric only to its tolerance.
     const Vec3 o = as.symmetry.planePoint, nrm = as.symmetry.planeNormal.normalized();
     auto reflect = [o, nrm](const Vec3& x) { return Vec3(x - 2.0 * (x - o).dot(nrm) * nrm); };
-    closeness.closest = [reflect, f = options.closest](const Vec3& x) {
-      return Vec3(0.5 * (f(x) + reflect(f(reflect(x)))));
+    auto symmetric = [reflect](std::function<Vec3(const Vec3&)> f) -> std::function<Vec3(const Vec3&)> {
+      if (!f) return f;
+      return [reflect, f](const Vec3& x) { return Vec3(0.5 * (f(x) + reflect(f(reflect(x))))); };
     };
+    closeness.closest = symmetric(closeness.closest);
+    closeness.closestOnBoundary = symmetric(closeness.closestOnBoundary);
   }
   for (int it = 0;; ++it) {
     options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, options.maxIterations)));

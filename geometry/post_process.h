@@ -31,8 +31,17 @@ struct PostProcessOptions {
   double deltaS = 0.05;
   /// Step 4: the largest number of growth rounds (each followed by one smoothing solve).
   int maxIterations = 30;
-  /// Vertices on the surface's boundary are never freed (Section 4.1, boundary preservation).
+  /// Boundary preservation (Section 4.1): vertices on the surface's boundary are freed only
+  /// with `closestOnBoundary`, and then pulled to the design's boundary curve with weight
+  /// `boundaryCloseness` (SmoothingCloseness); without it they are never freed.
   bool preserveBoundary = false;
+  /// The closest point of the design's boundary curve, normalised units.
+  std::function<Vec3(const Vec3&)> closestOnBoundary;
+  /// lambda of the boundary pull. Measured on the wave roof at eps_s 2e-5 with boundary
+  /// preservation: boundary vertices never freed gave a 12-degree kink where seams meet the
+  /// boundary; freed without a pull, the boundary left the design by 2.5% of the diagonal (at
+  /// eps_s 1.5e-5).
+  double boundaryCloseness = 1e-3;
   /// A merged vertex whose counterparts coincide to within this (relative to the bounding-box
   /// diagonal) is a closed seam: it stays fixed unless it fails the delta_s test, so that
   /// exactly fitting patches (the C1 family, Section 4.2) need no transition region.

@@ -122,6 +122,18 @@ int SideCounts::entryStart(int p, int side, int entry) const {
   return s;
 }
 
+std::vector<std::array<std::array<int, 3>, 2>> SideCounts::contactEntries(int numContacts) const {
+  std::vector<std::array<std::array<int, 3>, 2>> where(numContacts);
+  for (size_t p = 0; p < partition.size(); ++p)
+    for (int k = 0; k < 4; ++k) {
+      const auto& entries = partition[p][k].entries;
+      for (size_t e = 0; e < entries.size(); ++e)
+        if (entries[e].contact >= 0)
+          where[entries[e].contact][entries[e].end] = {static_cast<int>(p), k, static_cast<int>(e)};
+    }
+  return where;
+}
+
 int PatchGrid::sideIndex(int side, int m) const {
   switch (side) {
     case 0:
@@ -264,14 +276,7 @@ void alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<Pa
   const double kClosedSeam = 1e-11;
   const int np = as.numPatches();
   const int nc = static_cast<int>(as.contacts.size());
-  std::vector<std::array<std::array<int, 3>, 2>> where(nc);
-  for (int p = 0; p < np; ++p)
-    for (int k = 0; k < 4; ++k) {
-      const auto& entries = counts.partition[p][k].entries;
-      for (size_t e = 0; e < entries.size(); ++e)
-        if (entries[e].contact >= 0)
-          where[entries[e].contact][entries[e].end] = {p, k, static_cast<int>(e)};
-    }
+  const auto where = counts.contactEntries(nc);
   for (int round = 0; round < rounds; ++round) {
     // Per patch and row: the summed wanted displacement of v and the number of wishes.
     std::vector<std::vector<double>> want(np), wishes(np);

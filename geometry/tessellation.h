@@ -37,6 +37,8 @@ struct SideCounts {
 
   /// Index along side `side` of patch p (0 at corner `side`) where entry `entry` starts.
   int entryStart(int p, int side, int entry) const;
+  /// Per contact, for its pieces a and b: {patch, side, entry} in the partition.
+  std::vector<std::array<std::array<int, 3>, 2>> contactEntries(int numContacts) const;
 };
 
 /// Computes the subdivision numbers. Fails (kInvalidInput) on a non-positive edge length and

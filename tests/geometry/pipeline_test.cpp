@@ -217,11 +217,10 @@ TEST(Pipeline, PreserveBoundaryKeepsTheBoundary) {
   // interior (largest deviation 0.16 of the diagonal), so the default stays at 10.
   SCOPED_TRACE("boundary deviation kept " + std::to_string(dKept) + ", plain " + std::to_string(dPlain));
   EXPECT_LT(dKept, 0.65 * dPlain);
-  for (int v = 0; v < kept->mesh.vertices.rows(); ++v) {
-    if (kept->mesh.vertexBoundary[v]) {
-      EXPECT_FALSE(kept->mesh.vertexFree[v]);
-    }
-  }
+  // Boundary vertices may join the transition region, pulled to the input's boundary curve, so
+  // that no crease is left where a seam meets the boundary (with them fixed: 12 degrees on the
+  // wave roof at eps_s 2e-5; 1.5 degrees now).
+  EXPECT_LT(kept->stats.maxKinkDeg, 5.0);
   // The boundary loop is kept: a disk.
   PolygonSoup soup = quadMeshSoup(kept->mesh, c.input.transform);
   EXPECT_EQ(testing::expectSeamless(soup, 1e-6 * c.diagonal / c.input.transform.scale), 1);

@@ -121,6 +121,8 @@ TEST(PostProcess, SmallerDeltaSGivesAWiderTransitionRegion) {
   EXPECT_GT(previous, 2 * first);
 }
 
+// Without a boundary curve to pull to (PostProcessOptions::closestOnBoundary), preserved boundary
+// vertices stay fixed.
 TEST(PostProcess, PreservedBoundaryVerticesAreNeverFreed) {
   PatchAssembly as = testing::tJunctionAssembly(300);
   as.patches[2].axisPoint += Vec3(0.01, 0, 0);
@@ -270,6 +272,49 @@ TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
   EXPECT_LT(deviation[3], deviation[2]);
   EXPECT_LT(residual[1], residual[2]);
   EXPECT_LT(residual[2], residual[3]);
+}
+
+// Boundary preservation in the smoothing: a free run of the cylinder grid's boundary row whose
+// fixed ends overshoot the design's boundary (the circle z = 0) by 0.2. The pull to the surface
+// alone keeps the run on the cylinder but off its boundary; the pull to the boundary curve
+// brings it back, the more the larger its weight, while the interior stays on the cylinder.
+TEST(LaplacianSmoothing, BoundaryPullKeepsAFreedBoundaryOnTheDesignBoundary) {
+  CylinderGrid g;
+  std::vector<bool> free(g.n * g.n, false);
+  std::vector<char> onBoundary(g.n * g.n, 0);
+  for (int i = 0; i < g.n; ++i) {
+    onBoundary[g.id(i, 0)] = 1;
+    g.X(g.id(i, 0), 2) = 0.2;  // the fixed ends overshoot the design's boundary
+  }
+  for (int j = 0; j < 10; ++j)
+    for (int i = 6; i < 18; ++i) free[g.id(i, j)] = true;
+  auto toCircle = [&](const Vec3& p) { return Vec3(g.R * Vec3(p.x(), p.y(), 0).normalized()); };
+  const MatX3 start = g.X;
+  std::vector<double> offBoundary;
+  for (double lambdaB : {0.0, 1e-3, 1.0}) {
+    SCOPED_TRACE(lambdaB);
+    g.X = start;
+    SmoothingCloseness c;
+    c.closest = [&](const Vec3& p) { return g.closest(p); };
+    c.lambda = 1e-7;
+    c.rounds = 5;
+    if (lambdaB > 0) {
+      c.onBoundary = onBoundary;
+      c.closestOnBoundary = toCircle;
+      c.boundaryLambda = lambdaB;
+    }
+    ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X, c).isOk());
+    const Vec3 mid = g.X.row(g.id(12, 0)).transpose();
+    offBoundary.push_back((mid - toCircle(mid)).norm());
+    for (int v = 0; v < g.X.rows(); ++v)
+      if (free[v] && !onBoundary[v]) EXPECT_LT((g.X.row(v).transpose() - g.closest(g.X.row(v).transpose())).norm(), 0.05 * g.R);
+  }
+  SCOPED_TRACE(::testing::Message() << "off the boundary curve: " << offBoundary[0] << " "
+                                    << offBoundary[1] << " " << offBoundary[2]);
+  EXPECT_GT(offBoundary[0], 0.15);
+  EXPECT_LT(offBoundary[1], 0.5 * offBoundary[0]);
+  EXPECT_LT(offBoundary[2], offBoundary[1]);
+  EXPECT_LT(offBoundary[2], 0.02);
 }
 
 }  // namespace

@@ -151,16 +151,11 @@ double largestSeamMismatch(const PatchAssembly& as, const SideCounts& sc,
                            const std::vector<PatchGrid>& grids, int* profilePieces = nullptr) {
   double worst = 0.0;
   int profiles = 0;
+  const auto where = sc.contactEntries(static_cast<int>(as.contacts.size()));
   for (size_t c = 0; c < as.contacts.size(); ++c) {
-    std::array<std::array<int, 3>, 2> where{};
-    for (int p = 0; p < as.numPatches(); ++p)
-      for (int k = 0; k < 4; ++k)
-        for (size_t e = 0; e < sc.partition[p][k].entries.size(); ++e)
-          if (sc.partition[p][k].entries[e].contact == static_cast<int>(c))
-            where[sc.partition[p][k].entries[e].end] = {p, k, static_cast<int>(e)};
     const SideContact& ct = as.contacts[c];
-    const auto [pa, ka, ea] = where[0];
-    const auto [pb, kb, eb] = where[1];
+    const auto [pa, ka, ea] = where[c][0];
+    const auto [pb, kb, eb] = where[c][1];
     profiles += !isArcSide(ka) + !isArcSide(kb);
     const int n = sc.count[pa][ka][ea];
     const int sa = sc.entryStart(pa, ka, ea), sb = sc.entryStart(pb, kb, eb);
