@@ -98,9 +98,22 @@ std::function<Vec3(const Vec3&)> boundaryCurveClosest(const TriMesh& mesh) {
   };
 }
 
-// A final mesh from aligned rows with a larger seam kink than this is compared with the one from
-// uniform rows.
+// Seam kinks up to this count as smooth when the meshes from aligned and uniform rows are compared.
 constexpr double kAlignedKinkLimitDeg = 5.0;
+
+// Whether mesh a is better than b: fewer folded edges, then a smaller seam kink above
+// kAlignedKinkLimitDeg, then a larger r (Table 1).
+bool betterMesh(const QuadMesh& a, const QuadMesh& b) {
+  const int fa = foldedEdges(a), fb = foldedEdges(b);
+  if (fa != fb) return fa < fb;
+  const double ka = std::max(maxKinkDegrees(a), kAlignedKinkLimitDeg);
+  const double kb = std::max(maxKinkDegrees(b), kAlignedKinkLimitDeg);
+  if (ka != kb) return ka < kb;
+  auto r = [](const QuadMesh& m) {
+    return 1.0 - static_cast<double>(m.numFixedRows() + m.numTransitionFaces()) / m.numFaces();
+  };
+  return r(a) > r(b);
+}
 
 }  // namespace
 
@@ -209,19 +222,16 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       auto qm = postProcess(as, res.counts, res.grids, po);
       if (!qm) return qm.status();
       res.mesh = std::move(qm.value());
-      // Aligned rows narrow the transition region. Where the patches meet at an angle that can
-      // leave a fold or a crease in it (measured on a 4 x 3 grid layout of the dome: a 20-degree
-      // kink at a seam, under 5 degrees with uniform rows; on compas__hypar, 42 folded edges
-      // against none): then the uniform rows are post-processed too, and the mesh with fewer
-      // folded edges, then the smaller kink, is kept.
-      const int alignedFolds = uniform.empty() ? 0 : foldedEdges(res.mesh);
-      const double alignedKink = uniform.empty() ? 0.0 : maxKinkDegrees(res.mesh);
-      if (!uniform.empty() && (alignedFolds > 0 || alignedKink > kAlignedKinkLimitDeg)) {
+      // Aligned rows narrow the transition region, but not everywhere, and where the patches
+      // meet at an angle the narrower region can keep a fold or a crease (measured on a 4 x 3
+      // grid layout of the dome: a 20-degree kink at a seam, under 5 degrees with uniform rows;
+      // on compas__hypar 42 folded edges against none; on dos__quad_dome r 0.511 against 0.569).
+      // So the uniform rows are post-processed too, and the better mesh is kept: fewer folded
+      // edges, then the smaller kink above kAlignedKinkLimitDeg, then the larger r.
+      if (!uniform.empty()) {
         auto plain = postProcess(as, res.counts, uniform, po);
         if (!plain) return plain.status();
-        const int plainFolds = foldedEdges(plain.value());
-        if (plainFolds < alignedFolds ||
-            (plainFolds == alignedFolds && maxKinkDegrees(plain.value()) < alignedKink)) {
+        if (betterMesh(plain.value(), res.mesh)) {
           res.grids = std::move(uniform);
           res.mesh = std::move(plain.value());
         }
@@ -281,6 +291,11 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   st.foldTermUsed = res.foldTermUsed;
+  st.rowsAligned = std::any_of(res.grids.begin(), res.grids.end(), [](const PatchGrid& g) {
+    for (int j = 0; j <= g.nv; ++j)
+      if (g.v[j] != static_cast<double>(j) / g.nv) return true;
+    return false;
+  });
   st.foldedPatches = res.foldedPatches;
   st.foldedEdges = foldedEdges(res.mesh);
   st.transitionRounds = res.mesh.iterations;

@@ -123,6 +123,7 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["max_kink_deg"] = s.maxKinkDeg;
   j["largest_gap"] = s.largestGap;
   j["fold_term_used"] = s.foldTermUsed;
+  j["rows_aligned"] = s.rowsAligned;
   j["folded_patches"] = s.foldedPatches;
   j["folded_edges"] = s.foldedEdges;
   j["transition_rounds"] = s.transitionRounds;

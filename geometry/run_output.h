@@ -29,7 +29,7 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& assembly,
                         const std::vector<PatchGrid>& grids, const Normalization& transform);
 
 /// DIR/report.json: the keys n_p, n_f, k_f, n_t, r, E_c, E_g, E_n, t_seconds, rms_deviation,
-/// max_deviation, max_kink_deg, largest_gap, fold_term_used, folded_patches, folded_edges,
+/// max_deviation, max_kink_deg, largest_gap, fold_term_used, rows_aligned, folded_patches, folded_edges,
 /// transition_rounds,
 /// transition_converged and stages
 /// (seconds per stage), as docs/formats.md describes.

@@ -33,6 +33,8 @@ struct RunStatistics {
   bool foldTermUsed = false;
   int foldedPatches = 0;
   int foldedEdges = 0;         ///< edges of the final mesh between faces of opposite normals
+  /// The mesh kept has rows moved along the profiles (alignRows), not uniform in v.
+  bool rowsAligned = false;
   int transitionRounds = 0;    ///< growth rounds of the post-processing (Section 3.6, Step 4)
   bool transitionConverged = false;  ///< Step 4 ended because every vertex passed delta_s
   std::vector<std::pair<std::string, double>> stages;  ///< seconds per stage, in order

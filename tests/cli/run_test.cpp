@@ -85,7 +85,7 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   for (auto it = rep.begin(); it != rep.end(); ++it) keys.insert(it.key());
   EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
                                          "t_seconds", "rms_deviation", "max_deviation",
-                                         "max_kink_deg", "largest_gap", "fold_term_used",
+                                         "max_kink_deg", "largest_gap", "fold_term_used", "rows_aligned",
                                          "folded_patches", "folded_edges", "transition_rounds",
                                          "transition_converged", "stages"}));
   EXPECT_TRUE(rep["stages"].is_object());

@@ -181,6 +181,35 @@ TEST(Pipeline, FreeFormGridLayoutsGiveSeamlessMeshesOfCongruentRows) {
   }
 }
 
+// Rows aligned along the profiles (tessellation.row_alignment_rounds, an addition to Section
+// 3.5) against the paper's uniform rows on the free-form grid layouts: the mesh kept is never
+// worse in r, and on a surface whose seams slide (the wave roof) it is better, with its rows
+// still congruent. Measured: roof r 0.650 -> 0.675, dome 0.599 -> 0.625, saddle 0.786 -> 0.797.
+TEST(Pipeline, AlignedRowsNeedLessTransitionThanUniformRows) {
+  int better = 0;
+  for (const auto& ff : freeForms()) {
+    SCOPED_TRACE(ff.name);
+    auto c = testing::makeGridLayoutCase(ff.f, 48, 36, {16, 32}, {18});
+    PipelineOptions uniformRows;
+    uniformRows.rowAlignmentRounds = 0;
+    auto u = runFromLayout(c.input, c.layout, uniformRows);
+    auto a = runFromLayout(c.input, c.layout, PipelineOptions{});
+    ASSERT_TRUE(u.isOk() && a.isOk());
+    EXPECT_FALSE(u->stats.rowsAligned);
+    SCOPED_TRACE(::testing::Message() << "r uniform " << u->stats.r << ", aligned " << a->stats.r);
+    EXPECT_GE(a->stats.r, u->stats.r);
+    EXPECT_LE(a->stats.foldedEdges, u->stats.foldedEdges);
+    if (a->stats.rowsAligned && a->stats.r > u->stats.r + 0.01) ++better;
+    if (ff.name == "roof") {
+      EXPECT_TRUE(a->stats.rowsAligned);
+      EXPECT_GT(a->stats.r, u->stats.r + 0.01);
+    }
+    PolygonSoup soup = quadMeshSoup(a->mesh, c.input.transform);
+    EXPECT_EQ(testing::expectRowsCongruent(soup, "row_", 1e-9), a->stats.kf);
+  }
+  EXPECT_GE(better, 1);
+}
+
 TEST(Pipeline, TJunctionLayoutGivesOneSeamlessMesh) {
   auto c = testing::makeGridLayoutCase(examples::waveRoof(), 48, 32, {24}, {16}, {12, 36});
   ASSERT_EQ(c.layout.patches.size(), 5u);
