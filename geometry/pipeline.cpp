@@ -10,6 +10,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "geometry/closest_point.h"
 
@@ -219,17 +220,24 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       }
       tessSeconds += tsw.lap();
       reportProgress(progress, "post_processing", round / rounds);
-      auto qm = postProcess(as, res.counts, res.grids, po);
-      if (!qm) return qm.status();
-      res.mesh = std::move(qm.value());
       // Aligned rows narrow the transition region, but not everywhere, and where the patches
       // meet at an angle the narrower region can keep a fold or a crease (measured on a 4 x 3
       // grid layout of the dome: a 20-degree kink at a seam, under 5 degrees with uniform rows;
       // on compas__hypar 42 folded edges against none; on dos__quad_dome r 0.511 against 0.569).
-      // So the uniform rows are post-processed too, and the better mesh is kept: fewer folded
-      // edges, then the smaller kink above kAlignedKinkLimitDeg, then the larger r.
+      // So the uniform rows are post-processed too, at the same time, and the better mesh is
+      // kept: fewer folded edges, then the smaller kink above kAlignedKinkLimitDeg, then the
+      // larger r.
+      Result<QuadMesh> qm = Status::internal("post-processing did not run");
+      Result<QuadMesh> plain = Status::internal("post-processing did not run");
+      PostProcessOptions quiet = po;
+      quiet.progress = ProgressRange();
+      tbb::parallel_invoke([&] { qm = postProcess(as, res.counts, res.grids, po); },
+                           [&] {
+                             if (!uniform.empty()) plain = postProcess(as, res.counts, uniform, quiet);
+                           });
+      if (!qm) return qm.status();
+      res.mesh = std::move(qm.value());
       if (!uniform.empty()) {
-        auto plain = postProcess(as, res.counts, uniform, po);
         if (!plain) return plain.status();
         if (betterMesh(plain.value(), res.mesh)) {
           res.grids = std::move(uniform);
