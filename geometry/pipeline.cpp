@@ -110,10 +110,10 @@ bool betterMesh(const QuadMesh& a, const QuadMesh& b) {
   const double ka = std::max(maxKinkDegrees(a), kAlignedKinkLimitDeg);
   const double kb = std::max(maxKinkDegrees(b), kAlignedKinkLimitDeg);
   if (ka != kb) return ka < kb;
-  auto r = [](const QuadMesh& m) {
-    return 1.0 - static_cast<double>(m.numFixedRows() + m.numTransitionFaces()) / m.numFaces();
-  };
-  return r(a) > r(b);
+  RunStatistics sa, sb;
+  countShapes(a, sa);
+  countShapes(b, sb);
+  return sa.r > sb.r;
 }
 
 }  // namespace
@@ -216,7 +216,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       std::vector<PatchGrid> uniform;
       if (options.rowAlignmentRounds > 0) {
         uniform = res.grids;
-        alignRows(as, res.counts, res.grids, options.rowAlignmentRounds);
+        if (!alignRows(as, res.counts, res.grids, options.rowAlignmentRounds)) uniform.clear();
       }
       tessSeconds += tsw.lap();
       reportProgress(progress, "post_processing", round / rounds);

@@ -277,7 +277,10 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     for (int v : init) setFree(v);
   }
   std::vector<bool> freeFlags(nv);
-  SmoothingCloseness closeness{options.closest, options.closeness, options.closenessRounds};
+  SmoothingCloseness closeness;
+  closeness.closest = options.closest;
+  closeness.lambda = options.closeness;
+  closeness.rounds = options.closenessRounds;
   if (options.preserveBoundary && options.closestOnBoundary) {
     closeness.onBoundary = qm.vertexBoundary;
     closeness.closestOnBoundary = options.closestOnBoundary;

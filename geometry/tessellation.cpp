@@ -270,8 +270,9 @@ double closestRowParameter(const RotationalPatch& patch, double u, const Vec3& x
 
 }  // namespace
 
-void alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<PatchGrid>& grids,
+bool alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<PatchGrid>& grids,
                int rounds) {
+  bool moved = false;
   // Counterparts this close (normalised units) already coincide: their row does not move.
   const double kClosedSeam = 1e-11;
   const int np = as.numPatches();
@@ -342,6 +343,7 @@ void alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<Pa
         bool ok = true;
         for (int j = 0; j < g.nv && ok; ++j) ok = v[j + 1] - v[j] >= minGap && v[j + 1] - v[j] <= maxGap;
         if (ok) {
+          moved |= v != g.v;
           g.v = v;
           break;
         }
@@ -356,6 +358,7 @@ void alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<Pa
       }
     for (int p = 0; p < np; ++p) grids[p].points = as.patches[p].grid(grids[p].nu, grids[p].v);
   }
+  return moved;
 }
 
 void alignJunctionsToCounts(PatchAssembly& as, const SideCounts& counts) {

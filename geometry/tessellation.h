@@ -67,8 +67,9 @@ std::vector<PatchGrid> tessellate(const PatchAssembly& assembly, const SideCount
 /// Moves the rows of each patch along its profile (the v_j of PatchGrid; u stays uniform, so
 /// the faces of a row stay congruent) so that the vertices on profile sides meet their
 /// counterparts across the seams: each row goes halfway to the closest point of its counterparts
-/// on the side, rows without a counterpart follow their neighbours, for `rounds` rounds.
-void alignRows(const PatchAssembly& assembly, const SideCounts& counts,
+/// on the side, rows without a counterpart follow their neighbours, for `rounds` rounds. Returns
+/// whether any row moved.
+bool alignRows(const PatchAssembly& assembly, const SideCounts& counts,
                std::vector<PatchGrid>& grids, int rounds = 20);
 
 /// Patches whose tessellation folds over along the profile: two faces adjacent across a row line

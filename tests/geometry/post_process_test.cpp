@@ -307,7 +307,10 @@ TEST(LaplacianSmoothing, BoundaryPullKeepsAFreedBoundaryOnTheDesignBoundary) {
     const Vec3 mid = g.X.row(g.id(12, 0)).transpose();
     offBoundary.push_back((mid - toCircle(mid)).norm());
     for (int v = 0; v < g.X.rows(); ++v)
-      if (free[v] && !onBoundary[v]) EXPECT_LT((g.X.row(v).transpose() - g.closest(g.X.row(v).transpose())).norm(), 0.05 * g.R);
+      if (free[v] && !onBoundary[v]) {
+        const Vec3 x = g.X.row(v).transpose();
+        EXPECT_LT((x - g.closest(x)).norm(), 0.05 * g.R);
+      }
   }
   SCOPED_TRACE(::testing::Message() << "off the boundary curve: " << offBoundary[0] << " "
                                     << offBoundary[1] << " " << offBoundary[2]);
