@@ -349,6 +349,12 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("optimization.ws", "3.4 (impl.)",
                    "profile smoothness w_s F_s inside F_patch (Eq. 6-7); the paper gives none",
                    REF(double, pipeline.optimization.ws), 0, kInf, false));
+  v.push_back(real("optimization.wv", "impl.",
+                   "w_v, profile speed term (keeps rows even and profiles from cusps)",
+                   REF(double, pipeline.optimization.wv), 0, kInf, false));
+  v.push_back(real("optimization.speed_band", "impl.",
+                   "profile speeds between band and 1 / band times their mean cost nothing",
+                   REF(double, pipeline.optimization.speedBand), 0, 1, true));
   v.push_back(integer("optimization.nu", "3.4, 4", "closeness samples n_u + 1 along u",
                       REF(int, pipeline.optimization.nu), 1, 100));
   v.push_back(integer("optimization.nv", "3.4, 4", "closeness samples n_v + 1 along v",

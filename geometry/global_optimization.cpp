@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -172,6 +173,39 @@ struct SmoothCost {
         for (int j = 0; j < M; ++j) acc += Lt(i, j) * ctrl[3 * j + k];
         r[3 * i + k] = sqrtW * acc;
       }
+    return true;
+  }
+};
+
+// Profile speed (an addition to the paper): sqrt(w) h(|B'(v_k)| / mean_k |B'(v_k)|) at
+// kSpeedSamples parameters v_k, h(q) = max(0, band - q, q - 1 / band): nothing inside the band,
+// so that exact profiles stay exact, and a near-cusp (q -> 0) is kept out.
+constexpr int kSpeedSamples = 9;
+template <int M>
+struct SpeedCost {
+  std::array<BasisWeights, kSpeedSamples> b1;
+  double band = 0.5;
+  double sqrtW = 1.0;
+  template <class T>
+  bool operator()(const T* ctrl, T* r) const {
+    using std::sqrt;
+    T speed[kSpeedSamples], mean(0);
+    for (int j = 0; j < kSpeedSamples; ++j) {
+      T d[3] = {T(0), T(0), T(0)};
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k) d[k] += b1[j].w[i] * ctrl[3 * (b1[j].first + i) + k];
+      speed[j] = sqrt(dot3(d, d) + T(1e-24));
+      mean += speed[j] / double(kSpeedSamples);
+    }
+    for (int j = 0; j < kSpeedSamples; ++j) {
+      const T q = speed[j] / mean;
+      if (q < T(band))
+        r[j] = sqrtW * (T(band) - q);
+      else if (q > T(1.0 / band))
+        r[j] = sqrtW * (q - T(1.0 / band));
+      else
+        r[j] = T(0);
+    }
     return true;
   }
 };
@@ -570,6 +604,23 @@ struct Builder {
             new ceres::AutoDiffCostFunction<SmoothCost<M>, 3 * M, 3 * M>(new SmoothCost<M>(sm)),
             nullptr, V.ctrl[q].data());
       }
+      if (q == p && o.wv > 0) {
+        SpeedCost<M> sc;
+        for (int j = 0; j < kSpeedSamples; ++j)
+          sc.b1[j] = CubicBSpline::basis(M, double(j) / (kSpeedSamples - 1), 1);
+        sc.sqrtW = w(o.wv);
+        sc.band = o.speedBand;
+        if (eval) {
+          double r[kSpeedSamples];
+          sc(V.ctrl[q].data(), r);
+          for (double x : r) E.Ev += x * x;
+        } else {
+          problem->AddResidualBlock(
+              new ceres::AutoDiffCostFunction<SpeedCost<M>, kSpeedSamples, 3 * M>(
+                  new SpeedCost<M>(sc)),
+              nullptr, V.ctrl[q].data());
+        }
+      }
       if (q == p && !eval) {
         AxisGaugeCost gc;
         gc.c0 = Vec3(V.c[q][0], V.c[q][1], V.c[q][2]);
@@ -742,9 +793,11 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
       !(o.outerTolerance >= 0))
     return Status::invalidInput(
         "global optimisation: sample counts and iterations must be positive");
-  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.boundaryWeight})
+  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.wv, o.boundaryWeight})
     if (!(w >= 0) || !std::isfinite(w))
       return Status::invalidInput("global optimisation: weights must be finite and non-negative");
+  if (!(o.speedBand > 0 && o.speedBand <= 1))
+    return Status::invalidInput("global optimisation: the speed band must be in (0, 1]");
   if (as.symmetry.enabled && (static_cast<int>(as.symmetry.mirrorOf.size()) != as.numPatches() ||
                               static_cast<int>(as.symmetry.primary.size()) != as.numPatches()))
     return Status::invalidInput("global optimisation: symmetry needs a mirror image per patch");

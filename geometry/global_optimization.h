@@ -44,6 +44,19 @@ struct GlobalOptimizationOptions {
   /// the deviations by < 5% while doubling the optimisation time, and on the exact C1 layouts it
   /// raised n_t above 2% of n_f (saddle ring: 72 of 3384 faces against 24 without).
   double wf = 0.0;
+  /// Profile speed (an addition to the paper): w_v sum_k h(|B'(v_k)| / mean)^2 over 9
+  /// parameters v_k of each profile, h(q) = max(0, b - q, q - 1 / b) with b = speedBand. The
+  /// closeness samples slide along the surface, so they leave a profile's parameterisation
+  /// nearly free; without this a profile may slow to a near-cusp, where its rows (uniform in v)
+  /// bunch up and the patch creases. Speeds within [b, 1/b] of the mean cost nothing, so exact
+  /// rotational input stays exact (the C1 profiles keep 0.92-1.04 of their mean); a quadratic
+  /// pull towards uniform speed instead (weight 0.03) moved the exact C1 canopy by 2e-3 of its
+  /// diagonal. Measured at the default thresholds (wv 0 -> 1): dos__M2_eq_quad2 18 folded edges
+  /// and a 149-degree kink -> none and 2.5 degrees, r 0.593 -> 0.621; dos__pillow_1 r 0.311 ->
+  /// 0.360, 29.7 s -> 12.1 s; compas__hypar r 0.509 -> 0.526, 10.9 s -> 6.2 s (neither needs the
+  /// fold retry any more); the free-form generators within 0.015 of r.
+  double wv = 1.0;
+  double speedBand = 0.5;
   /// Closest-point updates, each followed by one solve, at most; the loop stops earlier when no
   /// sample moved by more than `outerTolerance` (relative to the target's bounding-box
   /// diagonal) in the last solve.
@@ -65,6 +78,7 @@ struct AssemblyEnergies {
   double En = 0.0;
   double Et = 0.0;
   double Ep = 0.0;
+  double Ev = 0.0;  ///< profile speed term (unweighted)
 };
 
 /// What the optimisation did.

@@ -263,16 +263,17 @@ TEST(RunCommand, FabricateWithBadExportOptionsWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("out/fab")));
 }
 
-// A beam section larger than the beams (the free-form roof in metres at 1.5 m panels: a
-// 1.5 x 1.5 m section cannot be cut at the angled ends of its beams) is an impossible option:
-// exit code 2, one line naming the option, nothing written.
+// A beam section far larger than the beams (the free-form roof in metres at 1.5 m panels: the end
+// cuts of a 100 x 100 m section cross inside its members; the smooth roof's beams meet at a few
+// degrees, so sections up to about 20 m still fit) is an impossible option: exit code 2, one line
+// naming the option, nothing written.
 TEST(RunCommand, FabricateWithASectionLargerThanTheBeamsIsBadInput) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "freeform-roof", 1500);
   CommandResult r =
       testing::runCommand(testing::cliPath() + " -q run '" + mesh + "' --out '" + dir.file("out") +
                           "' --edge-length 1.5 --fabricate --units m "
-                          "--beam-section rect:1500x1500");
+                          "--beam-section rect:100000x100000");
   EXPECT_EQ(r.exitCode, 2) << r.err;
   EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("--beam-section"), std::string::npos) << r.err;

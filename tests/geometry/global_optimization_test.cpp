@@ -162,6 +162,13 @@ TEST(GlobalOptimization, RejectsMixedProfileSizesAndBadWeights) {
   auto r = optimizeAssembly(as, o);
   ASSERT_FALSE(r.isOk());
   EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  for (double band : {0.0, 1.5, std::nan("")}) {
+    GlobalOptimizationOptions b;
+    b.speedBand = band;
+    r = optimizeAssembly(as, b);
+    ASSERT_FALSE(r.isOk());
+    EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  }
   MatX3 P(5, 3);
   P.setRandom();
   as.patches[1].profile = CubicBSpline(P);

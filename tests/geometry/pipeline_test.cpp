@@ -34,27 +34,101 @@ double inputDiscretisationError(const testing::C1LayoutCase& c) {
 
 // Item 8: on exact C1 assemblies, n_t <= 2% of n_f and the optimised patches' largest gap below
 // 1e-3 of the diagonal; rows congruent; one seamless mesh.
-// compas__hypar (../shared, skipped without it): one patch's profile doubled back after the
-// optimisation (33 folded edges); the pipeline detects it, optimises again with the fold term and
-// keeps that result: no two faces of the final mesh with opposite normals remain.
+// compas__hypar (../shared, skipped without it): without the speed term one patch's profile
+// doubles back after the optimisation (33 folded edges); the pipeline detects it, optimises again
+// with the fold term and keeps that result: no two faces of the final mesh with opposite normals
+// remain.
 TEST(Pipeline, AFoldedProfileIsOptimisedAgainWithTheFoldTerm) {
   const std::string shared = testing::sharedDir();
   if (shared.empty()) GTEST_SKIP() << "../shared is absent";
   auto input = loadInputSurface(shared + "/data/meshes/compas__hypar.obj");
   ASSERT_TRUE(input.isOk()) << input.status().message();
-  auto res = runPipeline(input.value(), PipelineOptions{});
+  PipelineOptions o;
+  o.optimization.wv = 0;
+  auto res = runPipeline(input.value(), o);
   ASSERT_TRUE(res.isOk()) << res.status().message();
   EXPECT_TRUE(res->foldTermUsed);
   EXPECT_EQ(res->foldedPatches, 0);
   EXPECT_TRUE(foldedPatches(res->grids).empty());
   EXPECT_EQ(res->stats.foldedEdges, 0);
-  PipelineOptions never;
-  never.foldWeight = 0;
-  auto plain = runPipeline(input.value(), never);
+  o.foldWeight = 0;
+  auto plain = runPipeline(input.value(), o);
   ASSERT_TRUE(plain.isOk()) << plain.status().message();
   EXPECT_FALSE(plain->foldTermUsed);
   EXPECT_GT(plain->foldedPatches, 0) << "the case no longer folds: the test needs another input";
   EXPECT_GT(plain->stats.foldedEdges, 0);
+}
+
+// Smallest and largest speed |B'(v)| of a profile over its mean, on 41 parameters.
+std::pair<double, double> speedRange(const CubicBSpline& b) {
+  double lo = 1e300, hi = 0.0, mean = 0.0;
+  for (int i = 0; i <= 40; ++i) {
+    const double s = b.d1(i / 40.0).norm();
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+    mean += s / 41;
+  }
+  return {lo / mean, hi / mean};
+}
+
+// The closeness samples slide along the surface, so they leave a profile's parameterisation
+// nearly free. On a 2 x 2 grid layout of the skewed dome every profile slowed to a near-cusp
+// without the speed term (speeds down to 0.00-0.4 of their mean, rows bunched at the boundary);
+// with it every speed stays within [speedBand, 1 / speedBand] of the mean (to 10-15%). Two
+// samplings.
+TEST(Pipeline, ProfileSpeedsStayInTheirBand) {
+  for (unsigned seed : {1u, 2u}) {
+    SCOPED_TRACE(seed);
+    auto c = testing::makeGridLayoutCase(examples::skewedDome(), 40, 40, {20}, {20}, {}, seed);
+    PipelineOptions off;
+    off.optimization.wv = 0;
+    auto without = runFromLayout(c.input, c.layout, off);
+    auto with = runFromLayout(c.input, c.layout, PipelineOptions{});
+    ASSERT_TRUE(without.isOk() && with.isOk());
+    double slowest = 1.0;
+    for (const auto& p : without->assembly.patches) slowest = std::min(slowest, speedRange(p.profile).first);
+    EXPECT_LT(slowest, 0.3);
+    const double band = PipelineOptions{}.optimization.speedBand;
+    for (const auto& p : with->assembly.patches) {
+      const auto [lo, hi] = speedRange(p.profile);
+      EXPECT_GT(lo, 0.9 * band);  // the term is soft and sees 9 parameters, the test 41
+      EXPECT_LT(hi, 1.15 / band);
+    }
+    EXPECT_LT(with->stats.maxDeviation, 1.2 * without->stats.maxDeviation);
+  }
+}
+
+// The same on two real meshes (../shared) whose profiles, without the term, slow to near-cusps
+// that crease the patches: compas__hypar (above) and dos__M2_eq_quad2 (18 folded edges and a
+// 149-degree seam kink in the final mesh, rows of 8 mm next to rows of 700 mm). With the default,
+// no fold, no retry, a smooth mesh.
+TEST(Pipeline, TheSpeedTermKeepsRealMeshesUnfolded) {
+  const std::string shared = testing::sharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  const double band = PipelineOptions{}.optimization.speedBand;
+  for (const char* name : {"compas__hypar.obj", "dos__M2_eq_quad2.obj"}) {
+    SCOPED_TRACE(name);
+    auto input = loadInputSurface(shared + "/data/meshes/" + name);
+    ASSERT_TRUE(input.isOk()) << input.status().message();
+    auto res = runPipeline(input.value(), PipelineOptions{});
+    ASSERT_TRUE(res.isOk()) << res.status().message();
+    EXPECT_FALSE(res->foldTermUsed);
+    EXPECT_EQ(res->stats.foldedEdges, 0);
+    EXPECT_LT(res->stats.maxKinkDeg, 10.0);
+    EXPECT_GT(res->stats.r, 0.5);
+    for (const auto& p : res->assembly.patches) {
+      const auto [lo, hi] = speedRange(p.profile);
+      EXPECT_GT(lo, 0.9 * band);  // the term is soft and sees 9 parameters, the test 41
+      EXPECT_LT(hi, 1.15 / band);
+    }
+  }
+  auto m2 = loadInputSurface(shared + "/data/meshes/dos__M2_eq_quad2.obj");
+  ASSERT_TRUE(m2.isOk());
+  PipelineOptions off;
+  off.optimization.wv = 0;
+  auto without = runPipeline(m2.value(), off);
+  ASSERT_TRUE(without.isOk());
+  EXPECT_GT(without->stats.foldedEdges, 0) << "M2 no longer folds without the term: find another case";
 }
 
 TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
@@ -241,11 +315,13 @@ TEST(Pipeline, PreserveBoundaryKeepsTheBoundary) {
   ASSERT_TRUE(plain.isOk() && kept.isOk());
   const double dPlain = boundaryDeviation(plain->mesh, c.input.mesh, c.diagonal);
   const double dKept = boundaryDeviation(kept->mesh, c.input.mesh, c.diagonal);
-  // Measured (dome, 2 x 2 patches, boundary weight 10): 0.032 of the diagonal kept against 0.053
-  // without (uniform rows: 0.043 without); a boundary weight of 100 reaches 0.008 but moves the
-  // interior (largest deviation 0.16 of the diagonal), so the default stays at 10.
+  // Measured (dome, 2 x 2 patches, boundary weight 10): 0.037 of the diagonal kept against 0.055
+  // without. Without the profile speed term it was 0.032 against 0.053, but every profile then
+  // slowed to a near-cusp (speeds down to 0 of their mean, rows bunched at the boundary). A
+  // boundary weight of 100 reaches 0.008 but moves the interior (largest deviation 0.16 of the
+  // diagonal), so the default stays at 10.
   SCOPED_TRACE("boundary deviation kept " + std::to_string(dKept) + ", plain " + std::to_string(dPlain));
-  EXPECT_LT(dKept, 0.65 * dPlain);
+  EXPECT_LT(dKept, 0.75 * dPlain);
   // Boundary vertices may join the transition region, pulled to the input's boundary curve, so
   // that no crease is left where a seam meets the boundary (with them fixed: 12 degrees on the
   // wave roof at eps_s 2e-5; 1.5 degrees now).
