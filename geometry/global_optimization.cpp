@@ -604,22 +604,16 @@ struct Builder {
             new ceres::AutoDiffCostFunction<SmoothCost<M>, 3 * M, 3 * M>(new SmoothCost<M>(sm)),
             nullptr, V.ctrl[q].data());
       }
-      if (q == p && o.wv > 0) {
+      if (q == p && o.wv > 0 && !eval) {
         SpeedCost<M> sc;
         for (int j = 0; j < kSpeedSamples; ++j)
           sc.b1[j] = CubicBSpline::basis(M, double(j) / (kSpeedSamples - 1), 1);
-        sc.sqrtW = w(o.wv);
+        sc.sqrtW = std::sqrt(o.wv);
         sc.band = o.speedBand;
-        if (eval) {
-          double r[kSpeedSamples];
-          sc(V.ctrl[q].data(), r);
-          for (double x : r) E.Ev += x * x;
-        } else {
-          problem->AddResidualBlock(
-              new ceres::AutoDiffCostFunction<SpeedCost<M>, kSpeedSamples, 3 * M>(
-                  new SpeedCost<M>(sc)),
-              nullptr, V.ctrl[q].data());
-        }
+        problem->AddResidualBlock(
+            new ceres::AutoDiffCostFunction<SpeedCost<M>, kSpeedSamples, 3 * M>(
+                new SpeedCost<M>(sc)),
+            nullptr, V.ctrl[q].data());
       }
       if (q == p && !eval) {
         AxisGaugeCost gc;

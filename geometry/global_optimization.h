@@ -78,7 +78,6 @@ struct AssemblyEnergies {
   double En = 0.0;
   double Et = 0.0;
   double Ep = 0.0;
-  double Ev = 0.0;  ///< profile speed term (unweighted)
 };
 
 /// What the optimisation did.
