@@ -255,27 +255,15 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
     // what became transition region, and the second result had a worse seam).
     res.foldTermUsed = false;
     if (res.foldedPatches > 0 && !(oo.wf > 0) && options.foldWeight > 0) {
+      PipelineResult plain = res;
       const std::vector<RotationalPatch> plainPatches = as.patches;
-      const GlobalOptimizationReport plainOpt = res.optimization;
-      const SeamSnapReport plainSnap = res.snap;
-      const double plainGap = res.stats.largestGap;
-      const int plainFolded = res.foldedPatches;
-      SideCounts plainCounts = res.counts;
-      std::vector<PatchGrid> plainGrids = res.grids;
-      QuadMesh plainMesh = res.mesh;
       GlobalOptimizationOptions withFold = oo;
       withFold.wf = options.foldWeight;
       ROTPATCH_RETURN_IF_ERROR(optimiseToMesh(withFold));
-      res.foldTermUsed = foldedEdges(res.mesh) < foldedEdges(plainMesh);
+      res.foldTermUsed = foldedEdges(res.mesh) < foldedEdges(plain.mesh);
       if (!res.foldTermUsed) {
+        res = std::move(plain);
         as.patches = plainPatches;
-        res.optimization = plainOpt;
-        res.snap = plainSnap;
-        res.stats.largestGap = plainGap;
-        res.foldedPatches = plainFolded;
-        res.counts = std::move(plainCounts);
-        res.grids = std::move(plainGrids);
-        res.mesh = std::move(plainMesh);
       }
     }
     totalOptimization += sw.lap() - tessSeconds - postSeconds;
