@@ -558,6 +558,11 @@ struct Builder {
     const bool eval = problem == nullptr;
     auto w = [&](double x) { return eval ? 1.0 : std::sqrt(x); };
     const Eigen::Matrix<double, M, M> Lt = smoothLt();
+    SpeedCost<M> speed;  // the same for every profile but its control points
+    for (int j = 0; j < kSpeedSamples; ++j)
+      speed.b1[j] = CubicBSpline::basis(M, double(j) / (kSpeedSamples - 1), 1);
+    speed.sqrtW = std::sqrt(o.wv);
+    speed.band = o.speedBand;
     for (int p = 0; p < np; ++p) {
       const int q = primaryOf(as, p);
       for (const PatchSampleTarget& st : targets[p]) {
@@ -605,14 +610,9 @@ struct Builder {
             nullptr, V.ctrl[q].data());
       }
       if (q == p && o.wv > 0 && !eval) {
-        SpeedCost<M> sc;
-        for (int j = 0; j < kSpeedSamples; ++j)
-          sc.b1[j] = CubicBSpline::basis(M, double(j) / (kSpeedSamples - 1), 1);
-        sc.sqrtW = std::sqrt(o.wv);
-        sc.band = o.speedBand;
         problem->AddResidualBlock(
             new ceres::AutoDiffCostFunction<SpeedCost<M>, kSpeedSamples, 3 * M>(
-                new SpeedCost<M>(sc)),
+                new SpeedCost<M>(speed)),
             nullptr, V.ctrl[q].data());
       }
       if (q == p && !eval) {

@@ -248,8 +248,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
       return Status::ok();
     };
     ROTPATCH_RETURN_IF_ERROR(optimiseToMesh(oo));
-    // A profile that doubles back folds its rows over (measured on compas__hypar: 33 folded
-    // edges in one patch): then the optimisation again with the fold term (it costs about twice
+    // A profile that doubles back folds its rows over (measured on compas__hypar without the
+    // speed term GlobalOptimizationOptions::wv: 33 folded edges in one patch): then the optimisation again with the fold term (it costs about twice
     // the time and is not needed otherwise, see GlobalOptimizationOptions::wf), and the result
     // with fewer folded edges in the final mesh is kept (on dos__M2_eq_quad2 the fold lay in
     // what became transition region, and the second result had a worse seam).

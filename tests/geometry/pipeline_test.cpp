@@ -71,6 +71,17 @@ std::pair<double, double> speedRange(const CubicBSpline& b) {
   return {lo / mean, hi / mean};
 }
 
+// Every profile's speed within the default band of its mean; the term is soft and sees 9
+// parameters, the check 41, hence the margins.
+void expectSpeedsInBand(const PatchAssembly& as) {
+  const double band = PipelineOptions{}.optimization.speedBand;
+  for (const auto& p : as.patches) {
+    const auto [lo, hi] = speedRange(p.profile);
+    EXPECT_GT(lo, 0.9 * band);
+    EXPECT_LT(hi, 1.15 / band);
+  }
+}
+
 // The closeness samples slide along the surface, so they leave a profile's parameterisation
 // nearly free. On a 2 x 2 grid layout of the skewed dome every profile slowed to a near-cusp
 // without the speed term (speeds down to 0.00-0.4 of their mean, rows bunched at the boundary);
@@ -88,12 +99,7 @@ TEST(Pipeline, ProfileSpeedsStayInTheirBand) {
     double slowest = 1.0;
     for (const auto& p : without->assembly.patches) slowest = std::min(slowest, speedRange(p.profile).first);
     EXPECT_LT(slowest, 0.3);
-    const double band = PipelineOptions{}.optimization.speedBand;
-    for (const auto& p : with->assembly.patches) {
-      const auto [lo, hi] = speedRange(p.profile);
-      EXPECT_GT(lo, 0.9 * band);  // the term is soft and sees 9 parameters, the test 41
-      EXPECT_LT(hi, 1.15 / band);
-    }
+    expectSpeedsInBand(with->assembly);
     EXPECT_LT(with->stats.maxDeviation, 1.2 * without->stats.maxDeviation);
   }
 }
@@ -105,10 +111,9 @@ TEST(Pipeline, ProfileSpeedsStayInTheirBand) {
 TEST(Pipeline, TheSpeedTermKeepsRealMeshesUnfolded) {
   const std::string shared = testing::sharedDir();
   if (shared.empty()) GTEST_SKIP() << "../shared is absent";
-  const double band = PipelineOptions{}.optimization.speedBand;
-  for (const char* name : {"compas__hypar.obj", "dos__M2_eq_quad2.obj"}) {
+  for (const std::string name : {"compas__hypar", "dos__M2_eq_quad2"}) {
     SCOPED_TRACE(name);
-    auto input = loadInputSurface(shared + "/data/meshes/" + name);
+    auto input = loadInputSurface(shared + "/data/meshes/" + name + ".obj");
     ASSERT_TRUE(input.isOk()) << input.status().message();
     auto res = runPipeline(input.value(), PipelineOptions{});
     ASSERT_TRUE(res.isOk()) << res.status().message();
@@ -116,19 +121,14 @@ TEST(Pipeline, TheSpeedTermKeepsRealMeshesUnfolded) {
     EXPECT_EQ(res->stats.foldedEdges, 0);
     EXPECT_LT(res->stats.maxKinkDeg, 10.0);
     EXPECT_GT(res->stats.r, 0.5);
-    for (const auto& p : res->assembly.patches) {
-      const auto [lo, hi] = speedRange(p.profile);
-      EXPECT_GT(lo, 0.9 * band);  // the term is soft and sees 9 parameters, the test 41
-      EXPECT_LT(hi, 1.15 / band);
-    }
+    expectSpeedsInBand(res->assembly);
+    if (name != "dos__M2_eq_quad2") continue;
+    PipelineOptions off;
+    off.optimization.wv = 0;
+    auto without = runPipeline(input.value(), off);
+    ASSERT_TRUE(without.isOk());
+    EXPECT_GT(without->stats.foldedEdges, 0) << "M2 no longer folds without the term: find another case";
   }
-  auto m2 = loadInputSurface(shared + "/data/meshes/dos__M2_eq_quad2.obj");
-  ASSERT_TRUE(m2.isOk());
-  PipelineOptions off;
-  off.optimization.wv = 0;
-  auto without = runPipeline(m2.value(), off);
-  ASSERT_TRUE(without.isOk());
-  EXPECT_GT(without->stats.foldedEdges, 0) << "M2 no longer folds without the term: find another case";
 }
 
 TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
