@@ -162,6 +162,16 @@ int runCommand(const RunOpts& o) {
   if (!st) return reportFailure(st);
 
   if (!res->layout.converged) warn(o.mesh + ": " + res->layout.message);
+  const bool searchMissed = !stats.deviationSearch.empty() && !stats.deviationMet;
+  if (searchMissed) {
+    std::ostringstream s;
+    s << o.mesh << ": no attempt of the deviation search came within "
+      << po.deviationSearch.maxDeviation << " of the diagonal (" << stats.deviationSearch.size()
+      << " attempts down to eps_s " << stats.deviationSearch.back().epsS
+      << "); kept the closest, eps_s " << stats.epsS << ", largest deviation "
+      << stats.maxDeviation;
+    warn(s.str());
+  }
   for (const auto& p : exported.totals.unplacedParts) warn(p + " is larger than a sheet: not nested");
   if (!globalOptions().quiet) {
     std::ostringstream s;
@@ -171,13 +181,16 @@ int runCommand(const RunOpts& o) {
       << stats.rmsDeviation << ", max " << stats.maxDeviation << " of the diagonal; largest kink "
       << stats.maxKinkDeg << " deg; " << stats.tSeconds << " s";
     if (sym.found) s << "; mirror symmetric about the " << sym.axis << " plane";
+    if (!stats.deviationSearch.empty())
+      s << "; eps_s " << stats.epsS << " after " << stats.deviationSearch.size()
+        << " attempts of the deviation search";
     s << "\nrotpatch: wrote " << o.out << "/{quadmesh.obj, patches.json, patches_tessellated.obj, "
       << "layout.json, layout.obj, field.obj, report.json, config.json"
       << (cfg.pictures ? ", pictures/" : "") << (cfg.fabricate ? ", fab/" : "") << "}";
     std::cerr << s.str() << std::endl;
   }
   if (cfg.fabricate) printExportReport(o.out + "/fab", exported);
-  return kExitOk;
+  return searchMissed ? kExitFailure : kExitOk;
 }
 
 }  // namespace

@@ -435,6 +435,17 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(integer("options.iterate", "4.1",
                       "further rounds of the iterative strategy (the smoothed mesh as target)",
                       REF(int, pipeline.iterate), 0, 100, "--iterate"));
+  v.push_back(real("options.max_deviation", "impl.",
+                   "deviation search: eps_s lowered (times deviation_factor) until the largest "
+                   "deviation is at most this (of the diagonal); 0: off, one run at eps_s",
+                   REF(double, pipeline.deviationSearch.maxDeviation), 0, 1, false,
+                   "--max-deviation"));
+  v.push_back(real("options.deviation_factor", "impl.",
+                   "deviation search: factor on eps_s between attempts",
+                   REF(double, pipeline.deviationSearch.factor), 0, 0.95, true));
+  v.push_back(integer("options.deviation_attempts", "impl.",
+                      "deviation search: attempts at most (the first at eps_s)",
+                      REF(int, pipeline.deviationSearch.maxAttempts), 1, 100));
   v.push_back(integer("options.threads", "impl.",
                       "threads (0: all); the result does not depend on it",
                       REF(int, pipeline.threads), 0, 1024, "--threads"));

@@ -264,6 +264,22 @@ std::string statsSection(const json& rep) {
     << num(rep.value("max_deviation", json())) << "</td></tr>\n</table>\n";
   h << "<p>Largest kink across a former seam: " << num(rep.value("max_kink_deg", json()), "%.3g")
     << "&deg;.</p>\n";
+  if (rep.contains("deviation_search") && rep["deviation_search"].is_array()) {
+    h << "<h3>Deviation search (--max-deviation)</h3>\n<table>\n<tr><th>eps_s</th><th>n_p</th>"
+         "<th>r</th><th>largest deviation</th><th>seconds</th><th class=\"l\"></th></tr>\n";
+    for (const json& a : rep["deviation_search"]) {
+      const bool kept = a.value("eps_s", json()) == rep.value("eps_s", json());
+      h << "<tr><td>" << num(a.value("eps_s", json())) << "</td><td>"
+        << num(a.value("n_p", json()), "%.0f") << "</td><td>" << num(a.value("r", json()), "%.3f")
+        << "</td><td>" << num(a.value("max_deviation", json())) << "</td><td>"
+        << num(a.value("t_seconds", json()), "%.1f") << "</td><td class=\"l\">"
+        << (kept ? "kept" : "") << "</td></tr>\n";
+    }
+    h << "</table>\n<p class=\"note\">"
+      << (rep.value("deviation_met", false) ? "The result kept is the first run within the tolerance."
+                                            : "No run was within the tolerance: the closest is kept.")
+      << "</p>\n";
+  }
   return h.str();
 }
 

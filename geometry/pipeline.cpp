@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <queue>
 
 #include <tbb/global_control.h>
@@ -346,27 +347,14 @@ Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayou
   return runFromAssembly(input, std::move(as.value()), options, std::move(stages));
 }
 
-Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options) {
-  if (options.threads < 0) return Status::invalidInput("run: the number of threads must be >= 0");
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<size_t>(options.threads));
-  std::vector<std::pair<std::string, double>> stages;
+namespace {
+
+// Segmentation of the remeshed `surface` (the half of the input with `sym`) and the rest of the
+// method: runPipeline after remeshing.
+Result<PipelineResult> runRemeshed(const InputSurface& input, const TriMesh& surface,
+                                   const SymmetryDetection& sym, const PipelineOptions& options,
+                                   std::vector<std::pair<std::string, double>> stages) {
   Stopwatch sw;
-  SymmetryDetection sym = detectSymmetry(input.mesh, options.symmetry, options.symmetryTolerance);
-  TriMesh surface = input.mesh;
-  if (sym.found) {
-    auto half = halfMesh(input.mesh, sym.plane);
-    if (!half) return half.status();
-    surface = std::move(half.value());
-  }
-  addStage(stages, "symmetry", sw.lap());
-  reportProgress(options.progress, "remeshing", 0.0);
-  ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "remeshing"));
-  ROTPATCH_RETURN_IF_ERROR(remesh(surface, options.remeshing));
-  addStage(stages, "remeshing", sw.lap());
-  reportProgress(options.progress, "remeshing", 1.0);
   SegmentOptions so = options.segmentation;
   so.threads = options.threads;
   so.progress = options.progress;
@@ -396,7 +384,68 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
   if (!res) return res.status();
   res->layout = std::move(whole);
   res->symmetry = sym;
+  res->stats.epsS = options.segmentation.epsS;
   return res;
+}
+
+}  // namespace
+
+Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options) {
+  if (options.threads < 0) return Status::invalidInput("run: the number of threads must be >= 0");
+  const DeviationSearchOptions& search = options.deviationSearch;
+  if (!(search.maxDeviation >= 0) || !std::isfinite(search.maxDeviation))
+    return Status::invalidInput("run: the largest deviation of the search must be >= 0 and finite");
+  if (!(search.factor > 0 && search.factor < 1))
+    return Status::invalidInput("run: the eps_s factor of the deviation search must be in (0, 1)");
+  if (search.maxAttempts < 1)
+    return Status::invalidInput("run: the deviation search needs at least one attempt");
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<size_t>(options.threads));
+  std::vector<std::pair<std::string, double>> stages;
+  Stopwatch sw;
+  SymmetryDetection sym = detectSymmetry(input.mesh, options.symmetry, options.symmetryTolerance);
+  TriMesh surface = input.mesh;
+  if (sym.found) {
+    auto half = halfMesh(input.mesh, sym.plane);
+    if (!half) return half.status();
+    surface = std::move(half.value());
+  }
+  addStage(stages, "symmetry", sw.lap());
+  reportProgress(options.progress, "remeshing", 0.0);
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "remeshing"));
+  ROTPATCH_RETURN_IF_ERROR(remesh(surface, options.remeshing));
+  addStage(stages, "remeshing", sw.lap());
+  reportProgress(options.progress, "remeshing", 1.0);
+  if (search.maxDeviation == 0) return runRemeshed(input, surface, sym, options, stages);
+
+  std::optional<PipelineResult> kept;
+  double keptSeconds = 0.0;
+  std::vector<DeviationAttempt> attempts;
+  PipelineOptions o = options;
+  for (int k = 0; k < search.maxAttempts; ++k) {
+    auto res = runRemeshed(input, surface, sym, o, stages);
+    if (!res) return res.status();
+    const RunStatistics& st = res->stats;
+    attempts.push_back({o.segmentation.epsS, st.np, st.r, st.maxDeviation, sw.lap()});
+    const bool within = st.maxDeviation <= search.maxDeviation;
+    if (within || !kept || st.maxDeviation < kept->stats.maxDeviation) {
+      kept = std::move(res.value());
+      keptSeconds = attempts.back().seconds;
+    }
+    if (within) break;
+    o.segmentation.epsS *= search.factor;
+  }
+  double others = -keptSeconds;  // the attempts not kept
+  for (const DeviationAttempt& a : attempts) others += a.seconds;
+  RunStatistics& st = kept->stats;
+  st.deviationSearch = attempts;
+  st.deviationMet = st.maxDeviation <= search.maxDeviation;
+  addStage(st.stages, "deviation_search", others);
+  st.tSeconds = 0.0;
+  for (const auto& s : st.stages) st.tSeconds += s.second;
+  return std::move(kept.value());
 }
 
 }  // namespace rotpatch

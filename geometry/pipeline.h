@@ -22,6 +22,19 @@
 
 namespace rotpatch {
 
+/// The deviation search (an addition to the paper): eps_s bounds the mean squared distance of
+/// each segmentation patch (Section 3.3), and the final mesh's largest deviation follows it only
+/// loosely (at the default 2.5e-3 the generated free-form surfaces are one patch 4-8% of the
+/// diagonal away). With maxDeviation set, runPipeline runs again at eps_s times `factor`, then
+/// times factor^2, ..., until the largest deviation is at most maxDeviation, and keeps the first
+/// result within it (the largest eps_s: fewest patches, as a rule the largest r); if no attempt
+/// is within it, the one with the smallest largest deviation.
+struct DeviationSearchOptions {
+  double maxDeviation = 0.0;  ///< largest deviation wanted, of the bounding-box diagonal; 0: off
+  double factor = 0.5;        ///< eps_s is multiplied by this between attempts, in (0, 1)
+  int maxAttempts = 10;       ///< attempts at most (the first at eps_s)
+};
+
 /// Options of the run (`rotpatch run`).
 struct PipelineOptions {
   /// The input remeshed before the segmentation (remesh.h; about 7,000 triangles).
@@ -70,6 +83,7 @@ struct PipelineOptions {
   /// roof at eps_s 2e-5: r 0.501 -> 0.563 and the largest deviation 1.28% -> 1.15% of the
   /// diagonal; 0 gives the paper's uniform v.
   int rowAlignmentRounds = 20;
+  DeviationSearchOptions deviationSearch;  ///< off by default: one run at segmentation.epsS
   /// TBB threads (0: TBB's default). The result does not depend on it.
   int threads = 0;
   /// Progress of each stage (named as in RunStatistics::stages) and cancellation: a cancelled
@@ -120,8 +134,10 @@ Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayou
 Status refitLayout(PatchLayout& layout, const PatchFitOptions& options);
 
 /// The whole method from a loaded surface (`rotpatch run`): remeshing, segmentation (with
-/// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout. The
-/// deviations are measured from the loaded input.mesh.
+/// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout; with
+/// options.deviationSearch, segmentation and the rest again at smaller eps_s until the result
+/// is close enough (stats.deviationSearch lists the attempts). The deviations are measured from
+/// the loaded input.mesh.
 Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options);
 
 /// Makes the smoothed mesh the target of the next round (Section 4.1, iterative strategy): the

@@ -128,6 +128,18 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["folded_edges"] = s.foldedEdges;
   j["transition_rounds"] = s.transitionRounds;
   j["transition_converged"] = s.transitionConverged;
+  j["eps_s"] = s.epsS;
+  if (!s.deviationSearch.empty()) {
+    nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
+    for (const DeviationAttempt& a : s.deviationSearch)
+      attempts.push_back({{"eps_s", a.epsS},
+                          {"n_p", a.np},
+                          {"r", a.r},
+                          {"max_deviation", a.maxDeviation},
+                          {"t_seconds", a.seconds}});
+    j["deviation_search"] = attempts;
+    j["deviation_met"] = s.deviationMet;
+  }
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, sec] : s.stages) stages[name] = sec;
   j["stages"] = stages;

@@ -14,6 +14,15 @@
 namespace rotpatch {
 
 /// Table 1 and the deviations of one run.
+/// One run of the deviation search (DeviationSearchOptions).
+struct DeviationAttempt {
+  double epsS = 0.0;          ///< normalised units
+  int np = 0;
+  double r = 0.0;
+  double maxDeviation = 0.0;  ///< of the bounding-box diagonal
+  double seconds = 0.0;       ///< segmentation to statistics
+};
+
 struct RunStatistics {
   int np = 0;           ///< n_p, patches
   int nf = 0;           ///< n_f, faces of the final mesh
@@ -38,6 +47,11 @@ struct RunStatistics {
   int transitionRounds = 0;    ///< growth rounds of the post-processing (Section 3.6, Step 4)
   bool transitionConverged = false;  ///< Step 4 ended because every vertex passed delta_s
   std::vector<std::pair<std::string, double>> stages;  ///< seconds per stage, in order
+  double epsS = 0.0;  ///< eps_s of the segmentation kept (normalised units)
+  /// The deviation search's attempts in order (empty without it), and whether the result kept
+  /// is within its largest deviation.
+  std::vector<DeviationAttempt> deviationSearch;
+  bool deviationMet = true;
 };
 
 /// The closest point of the input surface to a point (normalised units).

@@ -28,6 +28,7 @@ add_executable(geometry_tests
   geometry/path_embedding_test.cpp
   geometry/path_tracer_test.cpp
   geometry/pipeline_test.cpp
+  geometry/deviation_search_test.cpp
   geometry/post_process_test.cpp
   geometry/profile_fit_test.cpp
   geometry/quad_region_test.cpp

@@ -87,7 +87,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
                                          "t_seconds", "rms_deviation", "max_deviation",
                                          "max_kink_deg", "largest_gap", "fold_term_used", "rows_aligned",
                                          "folded_patches", "folded_edges", "transition_rounds",
-                                         "transition_converged", "stages"}));
+                                         "transition_converged", "eps_s", "stages"}));
+  EXPECT_EQ(rep["eps_s"].get<double>(), 0.0025);
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_TRUE(rep["transition_converged"].is_boolean());
   EXPECT_GE(rep["transition_rounds"].get<int>(), 0);
@@ -291,6 +292,49 @@ TEST(RunCommand, ReadyInputsAreTheGeneratorsOutput) {
   }
 }
 
+// --max-deviation: the attempts in report.json, eps_s halved from the default until the
+// largest deviation is within the target, the last attempt kept; a target no attempt reaches
+// leaves the closest result written and exits with 1.
+TEST(RunCommand, MaxDeviationSearchesEpsSAndReportsTheAttempts) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "saddle", 3000);
+  CommandResult r = run(mesh, dir.file("out"), "--max-deviation 0.02");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json rep = readJson(dir.file("out/report.json"));
+  const auto& a = rep.at("deviation_search");
+  ASSERT_GE(a.size(), 2u);
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NEAR(a[k].at("eps_s").get<double>(), 0.0025 * std::pow(0.5, k), 1e-15);
+    if (k + 1 < a.size()) EXPECT_GT(a[k].at("max_deviation").get<double>(), 0.02);
+  }
+  EXPECT_LE(a.back().at("max_deviation").get<double>(), 0.02);
+  EXPECT_TRUE(rep.at("deviation_met").get<bool>());
+  EXPECT_EQ(rep.at("eps_s"), a.back().at("eps_s"));
+  EXPECT_EQ(rep.at("max_deviation"), a.back().at("max_deviation"));
+  EXPECT_EQ(rep.at("n_p"), a.back().at("n_p"));
+  // The HTML report lists the attempts and marks the one kept.
+  ASSERT_EQ(testing::runCommand(testing::cliPath() + " report '" + dir.file("out") + "'").exitCode, 0);
+  const std::string html = testing::readText(dir.file("out/report.html"));
+  const size_t table = html.find("Deviation search");
+  ASSERT_NE(table, std::string::npos);
+  const std::string rows = html.substr(table, html.find("</table>", table) - table);
+  size_t count = 0;
+  for (size_t at = rows.find("<tr><td>"); at != std::string::npos; at = rows.find("<tr><td>", at + 1)) ++count;
+  EXPECT_EQ(count, a.size());
+  ASSERT_NE(rows.find(">kept<"), std::string::npos);
+  EXPECT_EQ(rows.rfind(">kept<"), rows.find(">kept<"));
+  EXPECT_GT(rows.find(">kept<"), rows.rfind("<tr><td>"));
+
+  testing::writeText(dir.file("once.toml"), "[options]\ndeviation_attempts = 1\n");
+  r = run(mesh, dir.file("missed"), "--max-deviation 1e-6 --config '" + dir.file("once.toml") + "'");
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("deviation search"), std::string::npos) << r.err;
+  const nlohmann::json missed = readJson(dir.file("missed/report.json"));
+  EXPECT_FALSE(missed.at("deviation_met").get<bool>());
+  EXPECT_EQ(missed.at("deviation_search").size(), 1u);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("missed/quadmesh.obj")));
+}
+
 TEST(RunCommand, BadInputWritesNothing) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
@@ -300,7 +344,8 @@ TEST(RunCommand, BadInputWritesNothing) {
   for (const Case& c :
        {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"}, Case{mesh, "--delta-s 0"},
         Case{mesh, "--edge-length -2"}, Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"},
-        Case{mesh, "--iterate -1"}}) {
+        Case{mesh, "--iterate -1"}, Case{mesh, "--max-deviation -0.01"},
+        Case{mesh, "--max-deviation 2"}}) {
     SCOPED_TRACE(c.mesh + " " + c.flags);
     CommandResult r = run(c.mesh, dir.file("out"), c.flags);
     EXPECT_EQ(r.exitCode, 2) << r.err;
