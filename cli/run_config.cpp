@@ -411,7 +411,8 @@ std::vector<ConfigOption> buildOptions() {
                    REF(double, pipeline.post.closeness), 0, kInf, false));
   // ---------------------------------------------------------------------------- options
   v.push_back(boolean("options.preserve_boundary", "4.1",
-                      "keep the boundary: larger closeness weights on it, its vertices kept on it",
+                      "keep the boundary: larger closeness weights on it, its vertices kept on it, its "
+                      "corners on the design's corners",
                       REF(bool, pipeline.preserveBoundary), "--preserve-boundary"));
   v.push_back(real("options.boundary_weight", "4.1",
                    "closeness weight factor on boundary samples with preserve_boundary",

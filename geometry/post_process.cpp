@@ -189,6 +189,28 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     if (options.preserveBoundary && qm.vertexBoundary[v] && !options.closestOnBoundary) return false;
     return true;
   };
+  // Boundary preservation at the surface's corners (an addition to Section 4.1): a patch corner
+  // on a corner of the surface goes to its target there, the design's corner, and its
+  // neighbours are freed so that the smoothing blends the move in. The boundary weight of the
+  // optimisation alone left these corners 0.4-1.5% of the diagonal away on the generated
+  // free-form surfaces.
+  std::vector<int> pinnedCorners;
+  if (options.preserveBoundary && options.closestOnBoundary && as.targets.size() == grids.size()) {
+    for (int p = 0; p < np; ++p) {
+      const PatchGrid& g = grids[p];
+      const std::array<int, 4> corner = {g.index(0, 0), g.index(g.nu, 0), g.index(g.nu, g.nv),
+                                         g.index(0, g.nv)};  // corner k starts side k
+      for (int k = 0; k < 4; ++k) {
+        const int v = qm.gridVertex[p][corner[k]];
+        if (faceCount[v] != 1 || !qm.vertexBoundary[v]) continue;
+        const Vec3 target = as.targets[p].corners[k];
+        if ((qm.vertices.row(v).transpose() - target).norm() <= tol) continue;
+        qm.vertices.row(v) = target.transpose();
+        qm.vertexMoved[v] = 1;
+        pinnedCorners.push_back(v);
+      }
+    }
+  }
   std::vector<std::vector<int>> vertexFaces(nv);
   for (size_t f = 0; f < qm.faces.size(); ++f)
     for (int v : qm.faces[f]) vertexFaces[v].push_back(static_cast<int>(f));
@@ -274,6 +296,9 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     std::vector<int> init;
     for (int v = 0; v < nv; ++v)
       if (qm.vertexMerged[v] && mayFree(v) && (qm.vertexMoved[v] || failsDeltaS(v))) init.push_back(v);
+    for (int v : pinnedCorners)
+      for (int w : ring[v])
+        if (mayFree(w)) init.push_back(w);
     for (int v : init) setFree(v);
   }
   std::vector<bool> freeFlags(nv);

@@ -33,7 +33,9 @@ struct PostProcessOptions {
   int maxIterations = 30;
   /// Boundary preservation (Section 4.1): vertices on the surface's boundary are freed only
   /// with `closestOnBoundary`, and then pulled to the design's boundary curve with weight
-  /// `boundaryCloseness` (SmoothingCloseness); without it they are never freed.
+  /// `boundaryCloseness` (SmoothingCloseness); without it they are never freed. With it, the
+  /// surface's corners are also moved onto their targets (the design's corners), their
+  /// neighbours freed.
   bool preserveBoundary = false;
   /// The closest point of the design's boundary curve, normalised units.
   std::function<Vec3(const Vec3&)> closestOnBoundary;

@@ -326,6 +326,29 @@ TEST(Pipeline, PreserveBoundaryKeepsTheBoundary) {
   // that no crease is left where a seam meets the boundary (with them fixed: 12 degrees on the
   // wave roof at eps_s 2e-5; 1.5 degrees now).
   EXPECT_LT(kept->stats.maxKinkDeg, 5.0);
+  // The surface's corners are the design's corners exactly; without boundary preservation they
+  // are where the patches put them (measured: 0.4-1.5% of the diagonal away on the generated
+  // surfaces, 0.5% here).
+  const examples::SurfaceFn dome = examples::skewedDome();
+  auto cornerOffset = [&](const QuadMesh& m) {
+    std::vector<int> faces(m.vertices.rows(), 0);
+    for (const auto& f : m.faces)
+      for (int v : f) ++faces[v];
+    double worst = 0.0;
+    int corners = 0;
+    for (int v = 0; v < m.vertices.rows(); ++v) {
+      if (faces[v] != 1) continue;
+      ++corners;
+      double best = 1e300;
+      for (auto [u, w] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}})
+        best = std::min(best, (c.input.transform.toNormalized(dome(u, w)) - m.vertices.row(v).transpose()).norm());
+      worst = std::max(worst, best);
+    }
+    EXPECT_EQ(corners, 4);
+    return worst / c.diagonal;
+  };
+  EXPECT_LT(cornerOffset(kept->mesh), 1e-12);
+  EXPECT_GT(cornerOffset(plain->mesh), 1e-3);
   // The boundary loop is kept: a disk.
   PolygonSoup soup = quadMeshSoup(kept->mesh, c.input.transform);
   EXPECT_EQ(testing::expectSeamless(soup, 1e-6 * c.diagonal / c.input.transform.scale), 1);
