@@ -434,6 +434,8 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
       kept = std::move(res.value());
       keptSeconds = attempts.back().seconds;
     }
+    reportProgress(options.progress, "deviation_search",
+                   within ? 1.0 : static_cast<double>(k + 1) / search.maxAttempts);
     if (within) break;
     o.segmentation.epsS *= search.factor;
   }
