@@ -378,6 +378,10 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("optimization.gap_epsilon", "impl.",
                    "gap below which the direction v of Eq. 9-10 fades out, normalised units",
                    REF(double, pipeline.optimization.gapEpsilon), 0, 1, true));
+  v.push_back(real("optimization.normal_gap_edges", "impl.",
+                   "l_v / l*: the (N.v)^4 terms of E_n (Eq. 9) weighted by 1 / (1 + (gap / l_v)^2), "
+                   "fading where patches are far apart (0: Eq. 9 as written)",
+                   REF(double, pipeline.normalGapEdges), 0, 1000, false));
   v.push_back(real("optimization.fold_weight", "impl.",
                    "w_f of a fold term, used in a second optimisation only if a profile folds over",
                    REF(double, pipeline.foldWeight), 0, kInf, false));

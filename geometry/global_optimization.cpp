@@ -237,6 +237,7 @@ struct ContactCost {
   SideSample A, B;
   Plane plane;
   double sqrtWg = 1.0, sqrtWn = 1.0, eps = 1e-5;
+  double sqrtWnv = 1.0;  // extra factor on the (N.v)^2 residuals (normalGapScale)
   template <class T>
   bool operator()(const T* cA, const T* aA, const T* sA, const T* pA, const T* cB, const T* aB,
                   const T* sB, const T* pB, T* r) const {
@@ -250,8 +251,8 @@ struct ContactCost {
     T v[3] = {d[0] / len, d[1] / len, d[2] / len};
     const T nn = dot3(n1, n2), n1v = dot3(n1, v), n2v = dot3(n2, v);
     r[3] = sqrtWn * (T(1) - nn * nn);
-    r[4] = sqrtWn * n1v * n1v;
-    r[5] = sqrtWn * n2v * n2v;
+    r[4] = sqrtWn * sqrtWnv * n1v * n1v;
+    r[5] = sqrtWn * sqrtWnv * n2v * n2v;
     return true;
   }
 };
@@ -654,6 +655,13 @@ struct Builder {
           cc.sqrtWn = 1.0;
           E.En += evalPair<ContactCost<M>, 6>(V, cc, ct.a.patch, ct.b.patch);
         } else {
+          if (o.normalGapScale > 0) {
+            // 1 / (1 + (g / l_v)^2) at the current gap g, constant within the solve.
+            cc.sqrtWg = 1.0;
+            cc.sqrtWn = 0.0;
+            const double g2 = evalPair<ContactCost<M>, 6>(V, cc, ct.a.patch, ct.b.patch);
+            cc.sqrtWnv = std::sqrt(1.0 / (1.0 + g2 / (o.normalGapScale * o.normalGapScale)));
+          }
           cc.sqrtWg = std::sqrt(o.wg);
           cc.sqrtWn = std::sqrt(o.wn);
           addPair<ContactCost<M>, 6>(*problem, V, cc, ct.a.patch, ct.b.patch);
@@ -787,7 +795,7 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
       !(o.outerTolerance >= 0))
     return Status::invalidInput(
         "global optimisation: sample counts and iterations must be positive");
-  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.wv, o.boundaryWeight})
+  for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.wv, o.boundaryWeight, o.normalGapScale})
     if (!(w >= 0) || !std::isfinite(w))
       return Status::invalidInput("global optimisation: weights must be finite and non-negative");
   if (!(o.speedBand > 0 && o.speedBand <= 1))

@@ -66,6 +66,15 @@ struct GlobalOptimizationOptions {
   /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
   /// E_t stay smooth where the gap closes.
   double gapEpsilon = 1e-5;
+  /// l_v (normalised units; 0: Eq. 9 as written). The terms (N.v)^4 of E_n see only the
+  /// direction v of a gap, not its size: a gap of several panels along the normal costs as much
+  /// as a crease, and on the segmented free-form surfaces, with gaps of 2-8% of the diagonal,
+  /// they dominated the objective (the wave roof at eps_s 3.9e-5: E_n 62 -> 1.2 while E_c
+  /// doubled and the largest gap doubled). With l_v > 0 they are weighted by
+  /// 1 / (1 + (g / l_v)^2), g the pair's gap at the start of each solve (a constant within
+  /// it): the paper's term where the patches nearly meet, fading where they are far apart. E_n
+  /// as reported is Eq. 9 unweighted.
+  double normalGapScale = 0.0;
   /// Reports the outer iterations; once cancelled, optimizeAssembly returns Status::interrupted
   /// after the current solve.
   ProgressRange progress;

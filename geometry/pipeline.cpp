@@ -160,6 +160,8 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   if (!(options.edgeLength >= 0) || !std::isfinite(options.edgeLength))
     return Status::invalidInput("run: the edge length must be positive");
   if (!(options.post.deltaS > 0)) return Status::invalidInput("run: delta_s must be positive");
+  if (!(options.normalGapEdges >= 0) || !std::isfinite(options.normalGapEdges))
+    return Status::invalidInput("run: the gap scale of E_n must be >= 0 and finite");
   PipelineResult res;
   res.edgeLength = options.edgeLength > 0 ? options.edgeLength
                                           : defaultEdgeLength(input.mesh, options.targetFaces);
@@ -167,6 +169,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   to.edgeLength = res.edgeLength;
   GlobalOptimizationOptions oo = options.optimization;
   oo.boundaryWeight = options.preserveBoundary ? options.boundaryWeight : 1.0;
+  if (options.normalGapEdges > 0) oo.normalGapScale = options.normalGapEdges * res.edgeLength;
   PostProcessOptions po = options.post;
   po.preserveBoundary = options.preserveBoundary;
   Eigen::AlignedBox3d box;

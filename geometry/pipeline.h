@@ -58,6 +58,14 @@ struct PipelineOptions {
   }();
   bool refit = true;
   GlobalOptimizationOptions optimization;  ///< weights {10, 1, 0.1, 0.01}, n_u = n_v = n_s = 5
+  /// optimization.normalGapScale in units of l* (when > 0; 0 leaves it as set there). Measured
+  /// (bench_run, 0 -> 0.1): the free-form surfaces at eps_s 1e-4 to 1.5e-5, with and without
+  /// boundary preservation, r up 0.01-0.06 and the largest deviation down by up to 40% in 11 of
+  /// 14 cases (the wave roof at 2e-5: r 0.574 -> 0.584, 1.15% -> 0.82%); compas__hypar r 0.526
+  /// -> 0.538, kink 4.4 -> 1.2 degrees; but the C1 ring and tower at the default thresholds
+  /// r 0.929 -> 0.903 and 0.833 -> 0.820. 0.3 and 1 gained less; dropping the terms altogether
+  /// (l_v -> 0) broke the exact C1 recovery (n_t 116 of 3510 faces on the canopy).
+  double normalGapEdges = 0.1;
   /// When a profile folds over after the optimisation (foldedPatches) and optimization.wf is 0,
   /// the optimisation is repeated with wf = foldWeight and the result with fewer folded edges in
   /// the final mesh is kept; 0 never repeats it.
