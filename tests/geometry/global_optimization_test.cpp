@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <random>
 
 #include "examples/generators/c1_sweep.h"
@@ -48,6 +50,8 @@ double distanceToExact(const PatchAssembly& as, const examples::C1Sweep& exact) 
   return d;
 }
 
+// With Eq. 9 as written and with its normal-gap terms weighted by the gap (normalGapScale 0.1 of
+// a typical l*, as the pipeline sets it).
 TEST(GlobalOptimization, PerturbedC1AssembliesReturnToTheExactPatches) {
   for (bool closed : {false, true})
     for (int triangles : {3000, 8000})
@@ -57,7 +61,9 @@ TEST(GlobalOptimization, PerturbedC1AssembliesReturnToTheExactPatches) {
         auto c = testing::makeC1Case(closed ? examples::c1Ring() : examples::c1Canopy(), triangles,
                                      3, motion);
         perturb(c.assembly, 0.003 * c.diagonal, motion);
-        auto r = optimizeAssembly(c.assembly);
+        GlobalOptimizationOptions o;
+        if (motion == 17u) o.normalGapScale = 0.1 * c.diagonal / 60.0;
+        auto r = optimizeAssembly(c.assembly, o);
         ASSERT_TRUE(r.isOk()) << r.status().message();
         EXPECT_GT(r->gapBefore, 2e-3 * c.diagonal);
         EXPECT_LT(r->gapAfter, 1e-3 * c.diagonal);
@@ -165,6 +171,13 @@ TEST(GlobalOptimization, RejectsMixedProfileSizesAndBadWeights) {
   for (double band : {0.0, 1.5, std::nan("")}) {
     GlobalOptimizationOptions b;
     b.speedBand = band;
+    r = optimizeAssembly(as, b);
+    ASSERT_FALSE(r.isOk());
+    EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  }
+  for (double scale : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    GlobalOptimizationOptions b;
+    b.normalGapScale = scale;
     r = optimizeAssembly(as, b);
     ASSERT_FALSE(r.isOk());
     EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);

@@ -182,6 +182,30 @@ TEST(Pipeline, IterativeStrategyKeepsTheMeshClose) {
   EXPECT_LE(r->stats.nt, 0.02 * r->stats.nf);
 }
 
+// E_n's normal-gap terms weighted by the gap (normalGapEdges): on a free-form grid layout, where
+// the patches are panels apart, closeness and gap closure win over the direction of the gaps.
+// Measured (Eq. 9 -> weighted): E_c 0.029 -> 0.018, largest gap 0.070 -> 0.045, largest
+// deviation 2.6% -> 2.3%, r 0.683 -> 0.714.
+TEST(Pipeline, GapWeightedNormalTermsLetFarApartPatchesFollowTheSurface) {
+  auto c = testing::makeGridLayoutCase(examples::waveRoof(), 48, 36, {16, 32}, {18});
+  PipelineOptions paper;
+  paper.normalGapEdges = 0;
+  auto p = runFromLayout(c.input, c.layout, paper);
+  auto w = runFromLayout(c.input, c.layout, PipelineOptions{});
+  ASSERT_TRUE(p.isOk() && w.isOk());
+  SCOPED_TRACE(::testing::Message() << "Eq. 9: E_c " << p->optimization.final.Ec << ", gap "
+                                    << p->stats.largestGap << ", max " << p->stats.maxDeviation
+                                    << ", r " << p->stats.r << "; weighted: E_c "
+                                    << w->optimization.final.Ec << ", gap " << w->stats.largestGap
+                                    << ", max " << w->stats.maxDeviation << ", r " << w->stats.r);
+  EXPECT_LT(w->optimization.final.Ec, p->optimization.final.Ec);
+  EXPECT_LT(w->stats.largestGap, p->stats.largestGap);
+  EXPECT_LT(w->stats.maxDeviation, p->stats.maxDeviation);
+  EXPECT_GE(w->stats.r, p->stats.r);
+  // Eq. 9 as reported: the weighted run leaves more of it, as it optimises less of it.
+  EXPECT_GT(w->optimization.final.En, p->optimization.final.En);
+}
+
 TEST(Pipeline, RejectsImpossibleOptions) {
   auto c = testing::makeC1LayoutCase(examples::c1Canopy(), 30, 10, 2, 3);
   PipelineOptions o;
@@ -194,6 +218,13 @@ TEST(Pipeline, RejectsImpossibleOptions) {
   r = runFromLayout(c.input, c.layout, o);
   ASSERT_FALSE(r.isOk());
   EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  for (double e : {-0.1, std::nan("")}) {
+    o = PipelineOptions{};
+    o.normalGapEdges = e;
+    r = runFromLayout(c.input, c.layout, o);
+    ASSERT_FALSE(r.isOk());
+    EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  }
 }
 
 }  // namespace
