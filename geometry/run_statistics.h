@@ -13,7 +13,6 @@
 
 namespace rotpatch {
 
-/// Table 1 and the deviations of one run.
 /// One run of the deviation search (DeviationSearchOptions).
 struct DeviationAttempt {
   double epsS = 0.0;          ///< normalised units
@@ -23,6 +22,7 @@ struct DeviationAttempt {
   double seconds = 0.0;       ///< segmentation to statistics
 };
 
+/// Table 1 and the deviations of one run.
 struct RunStatistics {
   int np = 0;           ///< n_p, patches
   int nf = 0;           ///< n_f, faces of the final mesh
