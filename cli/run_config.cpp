@@ -372,6 +372,13 @@ std::vector<ConfigOption> buildOptions() {
   v.push_back(real("optimization.outer_tolerance", "impl.",
                    "stop when no sample moved more than this (of the diagonal)",
                    REF(double, pipeline.optimization.outerTolerance), 0, 1, false));
+  v.push_back(real("optimization.outer_merit_tolerance", "impl.",
+                   "an update counts as progress when it lowers the merit (the objective with "
+                   "the state's own closest points) by more than this fraction",
+                   REF(double, pipeline.optimization.outerMeritTolerance), 0, 0.5, false));
+  v.push_back(integer("optimization.outer_stall", "impl.",
+                      "stop after this many updates without progress, keeping the state of least merit",
+                      REF(int, pipeline.optimization.outerStall), 1, 10000));
   v.push_back(integer("optimization.max_solver_iterations", "impl.",
                       "Levenberg-Marquardt iterations per solve",
                       REF(int, pipeline.optimization.maxSolverIterations), 1, 10000));

@@ -712,6 +712,16 @@ struct Builder {
       return Status::notConverged("global optimisation: " + summary.message);
     return static_cast<int>(summary.iterations.size());
   }
+
+  /// The objective at V with these targets, as a solve from V would start.
+  double cost(Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
+    ensureCeresLogging();
+    ceres::Problem problem;
+    run(&problem, V, targets);
+    double c = 0.0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
+    return c;
+  }
 };
 
 template <int M>
@@ -731,12 +741,28 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
     return pts;
   };
   const TargetSets sets = makeTargetSets(as);
+  // The merit of a state is the objective with its own closest points. Point-to-plane targets
+  // and the gap weights make the alternation non-monotone: the merit can rise for a few updates
+  // before it falls further, or settle into a cycle (period 2 to 5 on the generated free-form
+  // surfaces). So the state of least merit is kept, and the loop stops when the merit has not
+  // fallen for `outerStall` updates.
+  std::vector<RotationalPatch> best = as.patches;
+  double bestMerit = std::numeric_limits<double>::infinity();
+  int stalled = 0;
+  bool settled = false;
   for (int it = 0; it < o.outerIterations; ++it) {
     o.progress.report(static_cast<double>(it) / o.outerIterations);
     ROTPATCH_RETURN_IF_ERROR(o.progress.check());
     auto targets = closenessTargets(as, sets, o, false);
     Variables V = variablesOf(as);
     if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, sets, o, true));
+    const double merit = builder.cost(V, targets);
+    stalled = merit < bestMerit * (1.0 - o.outerMeritTolerance) ? 0 : stalled + 1;
+    if (merit < bestMerit) {
+      bestMerit = merit;
+      best = as.patches;
+    }
+    if (stalled >= o.outerStall) break;
     const std::vector<Vec3> before = samplePoints();
     auto iters = builder.solve(V, targets);
     if (!iters) return iters.status();
@@ -747,7 +773,14 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
     double moved = 0.0;
     for (size_t i = 0; i < after.size(); ++i)
       moved = std::max(moved, (after[i] - before[i]).norm());
-    if (moved <= o.outerTolerance * diag) break;
+    if (moved <= o.outerTolerance * diag) {
+      settled = true;
+      break;
+    }
+  }
+  if (!settled && o.outerIterations > 0) {
+    Variables V = variablesOf(as);
+    if (!(builder.cost(V, closenessTargets(as, sets, o, false)) < bestMerit)) as.patches = best;
   }
   if (o.planar) makeProfilesPlanar(as);
   Variables V = variablesOf(as);
@@ -792,7 +825,8 @@ Status checkAssembly(const PatchAssembly& as, const GlobalOptimizationOptions& o
   if (m < kMinM || m > kMaxM)
     return Status::invalidInput("global optimisation: profiles need 4 to 8 control points");
   if (o.nu < 1 || o.nv < 1 || o.ns < 1 || o.outerIterations < 0 || o.maxSolverIterations < 1 ||
-      !(o.outerTolerance >= 0))
+      !(o.outerTolerance >= 0) || o.outerStall < 1 ||
+      !(o.outerMeritTolerance >= 0 && o.outerMeritTolerance < 1))
     return Status::invalidInput(
         "global optimisation: sample counts and iterations must be positive");
   for (double w : {o.wc, o.wg, o.wn, o.wt, o.ws, o.wp, o.wf, o.wv, o.boundaryWeight, o.normalGapScale})

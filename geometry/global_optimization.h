@@ -59,10 +59,17 @@ struct GlobalOptimizationOptions {
   double speedBand = 0.5;
   /// Closest-point updates, each followed by one solve, at most; the loop stops earlier when no
   /// sample moved by more than `outerTolerance` (relative to the target's bounding-box
-  /// diagonal) in the last solve.
+  /// diagonal) in the last solve, or when the merit (the objective with the state's own closest
+  /// points) has not fallen by a factor of `outerMeritTolerance` for `outerStall` updates; then
+  /// the state of least merit is kept.
   int outerIterations = 30;
   double outerTolerance = 1e-7;
-  int maxSolverIterations = 50;  ///< Levenberg-Marquardt iterations per solve
+  double outerMeritTolerance = 1e-6;
+  int outerStall = 8;
+  /// Levenberg-Marquardt iterations per solve. The closest points change after each solve, so
+  /// a solve need not converge: 25 instead of 50 took dos__free_negshell_marc_anet from 28-29 s
+  /// to 17 s, with r 0.295 -> 0.300, and left the other benchmark inputs within 0.003 of r.
+  int maxSolverIterations = 25;
   /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
   /// E_t stay smooth where the gap closes.
   double gapEpsilon = 1e-5;

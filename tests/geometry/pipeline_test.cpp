@@ -206,6 +206,36 @@ TEST(Pipeline, GapWeightedNormalTermsLetFarApartPatchesFollowTheSurface) {
   EXPECT_GT(w->optimization.final.En, p->optimization.final.En);
 }
 
+// The outer loop of the optimisation (closest points, then a solve) stops when its merit (the
+// objective with the state's own closest points) has not fallen for eight updates, and keeps
+// the state of least merit. On these layouts the alternation cycles: without the stop it runs to
+// its limit of 30 updates (measured: 30 -> 10 on the saddle, 30 -> 12 on the roof, with the
+// same r and largest deviation).
+TEST(Pipeline, TheOptimisationStopsWhenItsMeritStalls) {
+  for (const auto& [name, f] : {std::pair{"saddle", examples::saddle()},
+                                std::pair{"roof", examples::waveRoof()}}) {
+    SCOPED_TRACE(name);
+    const std::vector<int> uSplits = std::string(name) == "saddle" ? std::vector<int>{16, 32}
+                                                                   : std::vector<int>{24};
+    auto c = testing::makeGridLayoutCase(f, 48, 36, uSplits, {18});
+    PipelineOptions endless;
+    endless.optimization.outerStall = 1000;
+    auto n = runFromLayout(c.input, c.layout, endless);
+    auto s = runFromLayout(c.input, c.layout, PipelineOptions{});
+    ASSERT_TRUE(n.isOk() && s.isOk());
+    SCOPED_TRACE(::testing::Message() << "updates " << n->optimization.outerIterations << " -> "
+                                      << s->optimization.outerIterations << ", r " << n->stats.r
+                                      << " -> " << s->stats.r << ", max " << n->stats.maxDeviation
+                                      << " -> " << s->stats.maxDeviation);
+    EXPECT_EQ(n->optimization.outerIterations, endless.optimization.outerIterations);
+    EXPECT_LT(s->optimization.outerIterations, n->optimization.outerIterations / 2);
+    EXPECT_LT(s->optimization.solverIterations, n->optimization.solverIterations / 2);
+    EXPECT_GE(s->stats.r, n->stats.r - 0.01);
+    EXPECT_LE(s->stats.maxDeviation, 1.05 * n->stats.maxDeviation);
+    EXPECT_LE(s->stats.largestGap, 1.05 * n->stats.largestGap);
+  }
+}
+
 TEST(Pipeline, RejectsImpossibleOptions) {
   auto c = testing::makeC1LayoutCase(examples::c1Canopy(), 30, 10, 2, 3);
   PipelineOptions o;
@@ -215,6 +245,11 @@ TEST(Pipeline, RejectsImpossibleOptions) {
   EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
   o = PipelineOptions{};
   o.post.deltaS = 0;
+  r = runFromLayout(c.input, c.layout, o);
+  ASSERT_FALSE(r.isOk());
+  EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  o = PipelineOptions{};
+  o.optimization.outerStall = 0;
   r = runFromLayout(c.input, c.layout, o);
   ASSERT_FALSE(r.isOk());
   EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
