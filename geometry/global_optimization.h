@@ -68,7 +68,7 @@ struct GlobalOptimizationOptions {
   int outerStall = 8;
   /// Levenberg-Marquardt iterations per solve. The closest points change after each solve, so
   /// a solve need not converge: 25 instead of 50 took dos__free_negshell_marc_anet from 28-29 s
-  /// to 17 s, with r 0.295 -> 0.300, and left the other benchmark inputs within 0.003 of r.
+  /// to 15-18 s, with r 0.295 -> 0.300, and left the other benchmark inputs within 0.006 of r.
   int maxSolverIterations = 25;
   /// Gap below which the direction v of Eq. 9-10 fades out (normalised units), so that E_n and
   /// E_t stay smooth where the gap closes.
