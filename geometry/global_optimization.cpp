@@ -684,17 +684,28 @@ struct Builder {
     return E;
   }
 
-  Result<int> solve(Variables& V,
-                    const std::vector<std::vector<PatchSampleTarget>>& targets) const {
+  /// The problem of one solve from V with these targets (V holds the parameters).
+  std::unique_ptr<ceres::Problem> problem(
+      Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
     ensureCeresLogging();
-    ceres::Problem::Options po;
-    ceres::Problem problem(po);
-    run(&problem, V, targets);
+    auto problem = std::make_unique<ceres::Problem>();
+    run(problem.get(), V, targets);
     for (int p = 0; p < as.numPatches(); ++p) {
       if (primaryOf(as, p) != p) continue;
-      if (problem.HasParameterBlock(V.a[p].data()))
-        problem.SetManifold(V.a[p].data(), new ceres::SphereManifold<3>());
+      if (problem->HasParameterBlock(V.a[p].data()))
+        problem->SetManifold(V.a[p].data(), new ceres::SphereManifold<3>());
     }
+    return problem;
+  }
+
+  /// The objective at the problem's current parameters.
+  static double cost(ceres::Problem& problem) {
+    double c = 0.0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
+    return c;
+  }
+
+  Result<int> solve(ceres::Problem& problem) const {
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -711,16 +722,6 @@ struct Builder {
     if (summary.termination_type == ceres::FAILURE)
       return Status::notConverged("global optimisation: " + summary.message);
     return static_cast<int>(summary.iterations.size());
-  }
-
-  /// The objective at V with these targets, as a solve from V would start.
-  double cost(Variables& V, const std::vector<std::vector<PatchSampleTarget>>& targets) const {
-    ensureCeresLogging();
-    ceres::Problem problem;
-    run(&problem, V, targets);
-    double c = 0.0;
-    problem.Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr);
-    return c;
   }
 };
 
@@ -756,7 +757,8 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
     auto targets = closenessTargets(as, sets, o, false);
     Variables V = variablesOf(as);
     if (it == 0) rep.initial = builder.run(nullptr, V, closenessTargets(as, sets, o, true));
-    const double merit = builder.cost(V, targets);
+    auto problem = builder.problem(V, targets);
+    const double merit = builder.cost(*problem);
     stalled = merit < bestMerit * (1.0 - o.outerMeritTolerance) ? 0 : stalled + 1;
     if (merit < bestMerit) {
       bestMerit = merit;
@@ -764,7 +766,7 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
     }
     if (stalled >= o.outerStall) break;
     const std::vector<Vec3> before = samplePoints();
-    auto iters = builder.solve(V, targets);
+    auto iters = builder.solve(*problem);
     if (!iters) return iters.status();
     rep.solverIterations += iters.value();
     rep.outerIterations = it + 1;
@@ -780,7 +782,8 @@ Result<GlobalOptimizationReport> optimizeM(PatchAssembly& as, const GlobalOptimi
   }
   if (!settled && o.outerIterations > 0) {
     Variables V = variablesOf(as);
-    if (!(builder.cost(V, closenessTargets(as, sets, o, false)) < bestMerit)) as.patches = best;
+    if (!(builder.cost(*builder.problem(V, closenessTargets(as, sets, o, false))) < bestMerit))
+      as.patches = best;
   }
   if (o.planar) makeProfilesPlanar(as);
   Variables V = variablesOf(as);
