@@ -29,6 +29,50 @@ struct FreeSystem {
   Eigen::MatrixXd b;
 };
 
+// Row v of L^3, expanded from v's umbrella three times: only the free vertices' rows are built,
+// so a round costs in proportion to the transition region, not to the whole mesh.
+class ThirdOrderRows {
+ public:
+  explicit ThirdOrderRows(const std::vector<std::vector<int>>& neighbours)
+      : nb_(neighbours), acc_(neighbours.size(), 0.0), seen_(neighbours.size(), 0) {}
+
+  // (column, value) pairs of row v of L^3, in no particular order.
+  const std::vector<std::pair<int, double>>& row(int v) {
+    cur_.assign(1, {v, 1.0});
+    for (int k = 0; k < 3; ++k) {
+      for (auto [w, a] : cur_) {  // (e^T L)_c = sum_w e_w L_wc
+        const auto& nw = nb_[w];
+        if (nw.empty()) continue;
+        add(w, -a);
+        const double s = a / static_cast<double>(nw.size());
+        for (int c : nw) add(c, s);
+      }
+      cur_.clear();
+      for (int c : touched_) {
+        cur_.emplace_back(c, acc_[c]);
+        acc_[c] = 0.0;
+        seen_[c] = 0;
+      }
+      touched_.clear();
+    }
+    return cur_;
+  }
+
+ private:
+  void add(int c, double a) {
+    if (!seen_[c]) {
+      seen_[c] = 1;
+      touched_.push_back(c);
+    }
+    acc_[c] += a;
+  }
+  const std::vector<std::vector<int>>& nb_;
+  std::vector<double> acc_;
+  std::vector<char> seen_;
+  std::vector<int> touched_;
+  std::vector<std::pair<int, double>> cur_;
+};
+
 FreeSystem freeSystem(const std::vector<std::vector<int>>& neighbours,
                       const std::vector<bool>& free, const MatX3& X) {
   const int n = static_cast<int>(X.rows());
@@ -36,26 +80,15 @@ FreeSystem freeSystem(const std::vector<std::vector<int>>& neighbours,
   s.freeIndex.assign(n, -1);
   for (int v = 0; v < n; ++v)
     if (free[v]) s.freeIndex[v] = s.nf++;
-  std::vector<Eigen::Triplet<double>> trip;
-  for (int v = 0; v < n; ++v) {
-    const auto& nb = neighbours[v];
-    if (nb.empty()) continue;
-    trip.emplace_back(v, v, -1.0);
-    for (int w : nb) trip.emplace_back(v, w, 1.0 / static_cast<double>(nb.size()));
-  }
-  SpMat L(n, n);
-  L.setFromTriplets(trip.begin(), trip.end());
-  SpMat L3 = L * L * L;
-  SpMat L3r = L3.transpose();  // column v holds row v of L3
+  ThirdOrderRows rows(neighbours);
   std::vector<Eigen::Triplet<double>> ta;
   s.b = Eigen::MatrixXd::Zero(s.nf, 3);
   for (int v = 0; v < n; ++v) {
     if (!free[v]) continue;
     const int r = s.freeIndex[v];
-    for (SpMat::InnerIterator it(L3r, v); it; ++it) {
-      const int c = static_cast<int>(it.row());
-      if (free[c]) ta.emplace_back(r, s.freeIndex[c], it.value());
-      else s.b.row(r) -= it.value() * X.row(c);
+    for (auto [c, value] : rows.row(v)) {
+      if (free[c]) ta.emplace_back(r, s.freeIndex[c], value);
+      else s.b.row(r) -= value * X.row(c);
     }
   }
   s.A = SpMat(s.nf, s.nf);
@@ -72,14 +105,9 @@ double largestDiagonal(const SpMat& M) {
   return scale;
 }
 
-}  // namespace
-
-Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
-                        const std::vector<bool>& free, MatX3& X) {
+// Solves the free rows of L^3 X = 0 (system s) into X.
+Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) {
   const int n = static_cast<int>(X.rows());
-  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
-                  "one neighbour list and one flag per vertex");
-  FreeSystem s = freeSystem(neighbours, free, X);
   const int nf = s.nf;
   if (nf == 0) return Status::ok();
   const SpMat& A = s.A;
@@ -120,6 +148,16 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
   return Status::ok();
 }
 
+}  // namespace
+
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X) {
+  const int n = static_cast<int>(X.rows());
+  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
+                  "one neighbour list and one flag per vertex");
+  return solvePlain(freeSystem(neighbours, free, X), free, X);
+}
+
 Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
                         const std::vector<bool>& free, MatX3& X,
                         const SmoothingCloseness& closeness) {
@@ -132,9 +170,10 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
   // min |A d|^2 + lambda |x0 + d - c|^2, i.e. (A^T A + lambda I) d = lambda (c - x0), whose
   // right-hand side is as small as the pull, so the squared condition of the normal equations
   // costs no accuracy where the design and the plain fill agree.
-  ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(neighbours, free, X));
-  FreeSystem s = freeSystem(neighbours, free, X);
+  // b depends on the fixed vertices only, so the plain solve leaves the system as it is.
+  const FreeSystem s = freeSystem(neighbours, free, X);
   if (s.nf == 0) return Status::ok();
+  ROTPATCH_RETURN_IF_ERROR(solvePlain(s, free, X));
   const bool pullBoundary = !closeness.onBoundary.empty() && closeness.closestOnBoundary &&
                             closeness.boundaryLambda > 0;
   auto onBoundary = [&](int v) { return pullBoundary && closeness.onBoundary[v] != 0; };
