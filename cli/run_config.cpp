@@ -79,7 +79,7 @@ ConfigOption integer(std::string key, std::string section, std::string help, Int
     if (d != std::floor(d)) return "expected an integer, got " + j.dump();
     if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
       return "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
-             j.dump();
+             (std::abs(d) < 1e18 ? std::to_string(static_cast<long long>(d)) : j.dump());
     ref(c) = static_cast<Int>(d);
     return "";
   };
@@ -397,8 +397,8 @@ std::vector<ConfigOption> buildOptions() {
                    "l*, target edge length in the input's units (0: about target_faces faces)",
                    REF(double, edgeLength), 0, kInf, false, "--edge-length"));
   v.push_back(integer("tessellation.target_faces", "impl.",
-                      "with edge_length 0, l* = sqrt(area / target_faces)",
-                      REF(int, pipeline.targetFaces), 1, 100000000));
+                      "about this many faces when edge_length is 0: l* = sqrt(area / target_faces)",
+                      REF(int, pipeline.targetFaces), 1, 100000000, "--target-faces"));
   v.push_back(real("tessellation.snap_tolerance", "impl.",
                    "profile seams with a smaller gap (fraction of l*) are closed exactly",
                    REF(double, pipeline.snapTolerance), 0, 1, false));

@@ -292,6 +292,24 @@ TEST(RunCommand, ReadyInputsAreTheGeneratorsOutput) {
   }
 }
 
+// --target-faces sets l* from the surface's area: about that many faces, and with more (smaller)
+// faces per row a larger reduction ratio r (k_f grows as the square root of n_f).
+TEST(RunCommand, TargetFacesSetsTheFaceCount) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 1000);
+  double previousR = 0.0;
+  for (int target : {800, 3200}) {
+    SCOPED_TRACE(target);
+    const std::string out = dir.file("faces" + std::to_string(target));
+    CommandResult r = run(mesh, out, "--target-faces " + std::to_string(target));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json report = readJson(out + "/report.json");
+    EXPECT_NEAR(report.at("n_f").get<double>(), target, 0.15 * target);
+    EXPECT_GT(report.at("r").get<double>(), previousR);
+    previousR = report.at("r").get<double>();
+  }
+}
+
 // --max-deviation: the attempts in report.json, eps_s halved from the default until the
 // largest deviation is within the target, the last attempt kept; a target no attempt reaches
 // leaves the closest result written and exits with 1.
@@ -345,7 +363,8 @@ TEST(RunCommand, BadInputWritesNothing) {
        {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"}, Case{mesh, "--delta-s 0"},
         Case{mesh, "--edge-length -2"}, Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"},
         Case{mesh, "--iterate -1"}, Case{mesh, "--max-deviation -0.01"},
-        Case{mesh, "--max-deviation 2"}}) {
+        Case{mesh, "--max-deviation 2"}, Case{mesh, "--target-faces 0"},
+        Case{mesh, "--target-faces 2.5"}}) {
     SCOPED_TRACE(c.mesh + " " + c.flags);
     CommandResult r = run(c.mesh, dir.file("out"), c.flags);
     EXPECT_EQ(r.exitCode, 2) << r.err;
