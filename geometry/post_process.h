@@ -29,8 +29,10 @@ struct PostProcessOptions {
   /// exceeds the most its unmerged neighbours have by delta_s: a crease (about 11 degrees at
   /// 0.05), not the change of face size across a seam that patches of different radii give.
   double deltaS = 0.05;
-  /// Step 4: the largest number of growth rounds (each followed by one smoothing solve).
-  int maxIterations = 30;
+  /// Step 4: the largest number of growth rounds (each followed by one smoothing solve). The
+  /// region grows by about a ring per round, so finer tessellations need more: at about 3,500
+  /// faces every benchmark input converges within 24, the dome at 20,000 faces needs 43.
+  int maxIterations = 100;
   /// Boundary preservation (Section 4.1): vertices on the surface's boundary are freed only
   /// with `closestOnBoundary`, and then pulled to the design's boundary curve with weight
   /// `boundaryCloseness` (SmoothingCloseness); without it they are never freed. With it, the
