@@ -274,6 +274,38 @@ TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
   EXPECT_LT(residual[2], residual[3]);
 }
 
+// The plain smoothing solves (L^3 X)_v = 0 at every free vertex, also where the umbrellas are
+// not symmetric (the boundary vertices see only their two boundary neighbours, so L is not a
+// symmetric matrix): the residual, from three umbrellas, vanishes on a free region that meets
+// the boundary, and the fixed vertices do not move.
+TEST(LaplacianSmoothing, ThirdOrderSmoothingSolvesTheFreeRowsWithBoundaryUmbrellas) {
+  CylinderGrid g;
+  std::vector<bool> free(g.n * g.n, false);
+  for (int j = 0; j < 6; ++j)
+    for (int i = 6; i < 18; ++i) {
+      free[g.id(i, j)] = true;
+      g.X.row(g.id(i, j)) *= 1.0 + 0.05 * std::sin(0.7 * i + 1.3 * j);
+    }
+  const MatX3 start = g.X;
+  ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X).isOk());
+  MatX3 U = g.X;
+  for (int k = 0; k < 3; ++k) {
+    MatX3 next(U.rows(), 3);
+    for (int v = 0; v < U.rows(); ++v) next.row(v) = umbrella(g.nb, U, v).transpose();
+    U = next;
+  }
+  int boundaryFree = 0;
+  for (int v = 0; v < g.X.rows(); ++v) {
+    if (free[v]) {
+      EXPECT_LT(U.row(v).norm(), 1e-9 * g.R) << v;
+      boundaryFree += g.nb[v].size() == 2;
+    } else {
+      EXPECT_EQ((g.X.row(v) - start.row(v)).norm(), 0.0) << v;
+    }
+  }
+  EXPECT_EQ(boundaryFree, 12);  // the free run of the boundary row j = 0
+}
+
 // Boundary preservation in the smoothing: a free run of the cylinder grid's boundary row whose
 // fixed ends overshoot the design's boundary (the circle z = 0) by 0.2. The pull to the surface
 // alone keeps the run on the cylinder but off its boundary; the pull to the boundary curve
