@@ -411,7 +411,8 @@ std::vector<ConfigOption> buildOptions() {
                    "delta_s: smoothness threshold, relative to the local edge length",
                    REF(double, pipeline.post.deltaS), 0, kInf, true, "--delta-s"));
   v.push_back(integer("post_processing.max_iterations", "3.6",
-                      "largest number of transition-region growth rounds",
+                      "largest number of transition-region growth rounds (0: 30 at 3,500 faces, "
+                      "times sqrt(faces / 3500) on finer meshes)",
                       REF(int, pipeline.post.maxIterations), 0, 100000));
   v.push_back(real("post_processing.merge_tolerance", "impl.",
                    "merged vertices closer than this (of the diagonal) are a closed seam",

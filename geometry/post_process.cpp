@@ -1,6 +1,7 @@
 #include "geometry/post_process.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
@@ -52,6 +53,11 @@ std::vector<std::array<int, 2>> seamEdges(const QuadMesh& mesh) {
     if (fs.size() == 2 && mesh.facePatch[fs[0]] != mesh.facePatch[fs[1]])
       out.push_back({e.first, e.second});
   return out;
+}
+
+int growthRounds(int maxIterations, int numFaces) {
+  if (maxIterations > 0) return maxIterations;
+  return static_cast<int>(std::ceil(30.0 * std::sqrt(std::max(1.0, numFaces / 3500.0))));
 }
 
 Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
@@ -323,8 +329,9 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     closeness.closest = symmetric(closeness.closest);
     closeness.closestOnBoundary = symmetric(closeness.closestOnBoundary);
   }
+  const int maxIterations = growthRounds(options.maxIterations, static_cast<int>(qm.faces.size()));
   for (int it = 0;; ++it) {
-    options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, options.maxIterations)));
+    options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, maxIterations)));
     ROTPATCH_RETURN_IF_ERROR(options.progress.check());
     for (int v = 0; v < nv; ++v) freeFlags[v] = qm.vertexFree[v] != 0;
     ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(umbrellaNb, freeFlags, qm.vertices, closeness));
@@ -340,7 +347,7 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
       qm.converged = true;
       break;
     }
-    if (it >= options.maxIterations) break;
+    if (it >= maxIterations) break;
     for (int v : grow) setFree(v);
   }
   qm.faceFixed.assign(qm.faces.size(), 1);

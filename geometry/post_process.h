@@ -29,10 +29,12 @@ struct PostProcessOptions {
   /// exceeds the most its unmerged neighbours have by delta_s: a crease (about 11 degrees at
   /// 0.05), not the change of face size across a seam that patches of different radii give.
   double deltaS = 0.05;
-  /// Step 4: the largest number of growth rounds (each followed by one smoothing solve). The
-  /// region grows by about a ring per round, so finer tessellations need more: at about 3,500
-  /// faces every benchmark input converges within 24, the dome at 20,000 faces needs 43.
-  int maxIterations = 100;
+  /// Step 4: the largest number of growth rounds (each followed by one smoothing solve); 0:
+  /// automatic, 30 at 3,500 faces or fewer and 30 sqrt(faces / 3500) above, because a round
+  /// grows the region by about one ring and a region of a given width has more rings on a finer
+  /// tessellation (measured: every benchmark input at about 3,500 faces converges within 24
+  /// rounds, the irregular dome at 20,000 faces needs 43).
+  int maxIterations = 0;
   /// Boundary preservation (Section 4.1): vertices on the surface's boundary are freed only
   /// with `closestOnBoundary`, and then pulled to the design's boundary curve with weight
   /// `boundaryCloseness` (SmoothingCloseness); without it they are never freed. With it, the
@@ -98,6 +100,10 @@ struct QuadMesh {
 Result<QuadMesh> postProcess(const PatchAssembly& assembly, const SideCounts& counts,
                              const std::vector<PatchGrid>& grids,
                              const PostProcessOptions& options = {});
+
+/// The growth rounds allowed on a mesh of numFaces faces (PostProcessOptions::maxIterations;
+/// 0 is automatic).
+int growthRounds(int maxIterations, int numFaces);
 
 /// Interior edges of the quad mesh whose two faces have opposite normals (a fold).
 int foldedEdges(const QuadMesh& mesh);

@@ -306,6 +306,16 @@ TEST(LaplacianSmoothing, ThirdOrderSmoothingSolvesTheFreeRowsWithBoundaryUmbrell
   EXPECT_EQ(boundaryFree, 12);  // the free run of the boundary row j = 0
 }
 
+// Step 4's automatic cap: 30 rounds up to 3,500 faces, then growing with the rings a region of
+// fixed width has (the square root of the face count); an explicit cap is used as given.
+TEST(PostProcess, GrowthRoundsFollowTheResolution) {
+  EXPECT_EQ(growthRounds(0, 800), 30);
+  EXPECT_EQ(growthRounds(0, 3500), 30);
+  EXPECT_EQ(growthRounds(0, 14000), 60);
+  EXPECT_EQ(growthRounds(0, 20000), 72);
+  EXPECT_EQ(growthRounds(7, 20000), 7);
+}
+
 // Boundary preservation in the smoothing: a free run of the cylinder grid's boundary row whose
 // fixed ends overshoot the design's boundary (the circle z = 0) by 0.2. The pull to the surface
 // alone keeps the run on the cylinder but off its boundary; the pull to the boundary curve
