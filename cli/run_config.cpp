@@ -457,8 +457,14 @@ std::vector<ConfigOption> buildOptions() {
                    "deviation search: factor on eps_s between attempts",
                    REF(double, pipeline.deviationSearch.factor), 0, 0.95, true));
   v.push_back(integer("options.deviation_attempts", "impl.",
-                      "deviation search: attempts at most (the first at eps_s)",
+                      "deviation search: steps of eps_s at most (the first at eps_s), at each "
+                      "tessellation",
                       REF(int, pipeline.deviationSearch.maxAttempts), 1, 100));
+  v.push_back(integer("options.deviation_coarse_faces", "impl.",
+                      "deviation search: on a finer tessellation the steps are taken at about "
+                      "this many faces first, then at the run's own from the step within (0: "
+                      "every step at the run's own)",
+                      REF(int, pipeline.deviationSearch.coarseFaces), 0, 100000000));
   v.push_back(integer("options.threads", "impl.",
                       "threads (0: all); the result does not depend on it",
                       REF(int, pipeline.threads), 0, 1024, "--threads"));

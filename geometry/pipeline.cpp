@@ -427,20 +427,46 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
   double keptSeconds = 0.0;
   std::vector<DeviationAttempt> attempts;
   PipelineOptions o = options;
-  for (int k = 0; k < search.maxAttempts; ++k) {
+  const double fineLength =
+      options.edgeLength > 0 ? options.edgeLength : defaultEdgeLength(input.mesh, options.targetFaces);
+  const double coarseLength =
+      search.coarseFaces > 0 ? defaultEdgeLength(input.mesh, search.coarseFaces) : 0.0;
+  bool coarse = coarseLength > 1.05 * fineLength;  // the run's own tessellation is finer
+  if (coarse) o.edgeLength = coarseLength;
+  // The coarse steps only choose where the run's own tessellation starts: at the first coarse
+  // step within the tolerance, or at the closest one once two steps in a row came no closer.
+  int bestCoarse = -1, coarseMisses = 0;
+  for (int k = 0; k < search.maxAttempts;) {
     auto res = runRemeshed(input, surface, sym, o, stages);
     if (!res) return res.status();
     const RunStatistics& st = res->stats;
-    attempts.push_back({o.segmentation.epsS, st.np, st.r, st.maxDeviation, sw.lap()});
+    attempts.push_back({o.segmentation.epsS, st.np, st.nf, st.r, st.maxDeviation, sw.lap()});
     const bool within = st.maxDeviation <= search.maxDeviation;
-    if (within || !kept || st.maxDeviation < kept->stats.maxDeviation) {
-      kept = std::move(res.value());
-      keptSeconds = attempts.back().seconds;
+    if (coarse) {
+      if (bestCoarse < 0 || st.maxDeviation < attempts[bestCoarse].maxDeviation) {
+        bestCoarse = static_cast<int>(attempts.size()) - 1;
+        coarseMisses = 0;
+      } else {
+        ++coarseMisses;
+      }
+      if (within || coarseMisses == 2 || k + 1 == search.maxAttempts) {
+        coarse = false;
+        o.edgeLength = options.edgeLength;
+        o.segmentation.epsS = attempts[bestCoarse].epsS;
+        k = bestCoarse;  // the coarse steps are attempts[0, k]
+        continue;
+      }
+    } else {
+      if (within || !kept || st.maxDeviation < kept->stats.maxDeviation) {
+        kept = std::move(res.value());
+        keptSeconds = attempts.back().seconds;
+      }
+      reportProgress(options.progress, "deviation_search",
+                     within ? 1.0 : static_cast<double>(k + 1) / search.maxAttempts);
+      if (within) break;
     }
-    reportProgress(options.progress, "deviation_search",
-                   within ? 1.0 : static_cast<double>(k + 1) / search.maxAttempts);
-    if (within) break;
     o.segmentation.epsS *= search.factor;
+    ++k;
   }
   double others = -keptSeconds;  // the attempts not kept
   for (const DeviationAttempt& a : attempts) others += a.seconds;

@@ -29,10 +29,20 @@ namespace rotpatch {
 /// times factor^2, ..., until the largest deviation is at most maxDeviation, and keeps the first
 /// result within it (the largest eps_s: fewest patches, as a rule the largest r); if no attempt
 /// is within it, the one with the smallest largest deviation.
+///
+/// When the run's tessellation is finer than about `coarseFaces` faces, the steps are first
+/// taken at that coarser one (the deviation depends on the patches much more than on the
+/// faces), then the run's own tessellation continues from the first coarse step within the
+/// tolerance, or from the closest coarse step once two steps in a row came no closer. Only runs
+/// at the run's own tessellation are kept, so the tolerance is always checked on the result;
+/// the largest eps_s is found as long as the coarse steps are no closer than the fine ones
+/// above it (at 20,000 faces: the same eps_s as the fine steps alone on the generated roof,
+/// saddle and irregular dome, with and without boundary preservation).
 struct DeviationSearchOptions {
   double maxDeviation = 0.0;  ///< largest deviation wanted, of the bounding-box diagonal; 0: off
   double factor = 0.5;        ///< eps_s is multiplied by this between attempts, in (0, 1)
-  int maxAttempts = 10;       ///< attempts at most (the first at eps_s)
+  int maxAttempts = 10;       ///< steps of eps_s at most (the first at eps_s), at each tessellation
+  int coarseFaces = 3500;     ///< faces of the coarse steps; 0: every step at the run's own
 };
 
 /// Options of the run (`rotpatch run`).

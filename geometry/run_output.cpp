@@ -134,6 +134,7 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
     for (const DeviationAttempt& a : s.deviationSearch)
       attempts.push_back({{"eps_s", a.epsS},
                           {"n_p", a.np},
+                          {"n_f", a.nf},
                           {"r", a.r},
                           {"max_deviation", a.maxDeviation},
                           {"t_seconds", a.seconds}});

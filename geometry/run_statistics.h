@@ -17,6 +17,7 @@ namespace rotpatch {
 struct DeviationAttempt {
   double epsS = 0.0;          ///< normalised units
   int np = 0;
+  int nf = 0;                 ///< faces: the coarse steps of the search have fewer
   double r = 0.0;
   double maxDeviation = 0.0;  ///< of the bounding-box diagonal
   double seconds = 0.0;       ///< segmentation to statistics

@@ -68,6 +68,45 @@ TEST(DeviationSearch, LowersEpsSUntilTheMeshIsCloseEnough) {
   EXPECT_EQ(same->mesh.faceFixed, res->mesh.faceFixed);
 }
 
+// On a tessellation finer than coarseFaces the steps are first taken at the coarse one; the run's
+// own tessellation starts at the first coarse step within the tolerance and only its runs are
+// kept, so the result is the direct run at its eps_s with the run's own faces.
+TEST(DeviationSearch, TakesTheStepsOnACoarserTessellationFirst) {
+  const InputSurface input = saddleInput();
+  PipelineOptions o = smallRun();
+  o.targetFaces = 2400;
+  o.deviationSearch.maxDeviation = 0.02;
+  o.deviationSearch.coarseFaces = 1200;
+  auto res = runPipeline(input, o);
+  ASSERT_TRUE(res.isOk()) << res.status().message();
+  const RunStatistics& st = res->stats;
+  const auto& a = st.deviationSearch;
+  size_t m = 0;  // coarse steps
+  while (m < a.size() && a[m].nf < 1800) ++m;
+  ASSERT_GE(m, 2u) << "the default eps_s already meets the target: the test needs a smaller one";
+  ASSERT_LT(m, a.size()) << "no step at the run's own tessellation";
+  for (size_t k = 0; k < m; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_NEAR(a[k].nf, 1200, 0.2 * 1200);
+    EXPECT_NEAR(a[k].epsS, o.segmentation.epsS * std::pow(o.deviationSearch.factor, k), 1e-15);
+    if (k + 1 < m) EXPECT_GT(a[k].maxDeviation, 0.02);
+  }
+  EXPECT_LE(a[m - 1].maxDeviation, 0.02);
+  EXPECT_EQ(a[m].epsS, a[m - 1].epsS);  // the fine steps start where the coarse ones stopped
+  for (size_t k = m; k < a.size(); ++k) EXPECT_NEAR(a[k].nf, 2400, 0.2 * 2400) << k;
+  EXPECT_TRUE(st.deviationMet);
+  EXPECT_EQ(st.epsS, a.back().epsS);
+  EXPECT_EQ(st.nf, a.back().nf);
+
+  PipelineOptions direct = smallRun();
+  direct.targetFaces = 2400;
+  direct.segmentation.epsS = st.epsS;
+  auto same = runPipeline(input, direct);
+  ASSERT_TRUE(same.isOk()) << same.status().message();
+  EXPECT_EQ(same->mesh.vertices, res->mesh.vertices);
+  EXPECT_EQ(same->mesh.faces, res->mesh.faces);
+}
+
 // A target no attempt reaches: the closest attempt is kept and the miss is reported.
 TEST(DeviationSearch, KeepsTheClosestAttemptWhenNoneIsCloseEnough) {
   const InputSurface input = saddleInput();
