@@ -107,6 +107,37 @@ TEST(DeviationSearch, TakesTheStepsOnACoarserTessellationFirst) {
   EXPECT_EQ(same->mesh.faces, res->mesh.faces);
 }
 
+// No coarse step within the tolerance: the run's own tessellation starts at the closest coarse
+// step, and the result kept is one of its own (the closest of them), the miss reported.
+TEST(DeviationSearch, StartsTheFineStepsAtTheClosestCoarseStepWhenNoneIsWithin) {
+  const InputSurface input = saddleInput();
+  PipelineOptions o = smallRun();
+  o.targetFaces = 2400;
+  o.segmentation.epsS = 1e-3;
+  o.deviationSearch.maxDeviation = 1e-6;
+  o.deviationSearch.factor = 0.1;
+  o.deviationSearch.maxAttempts = 2;
+  o.deviationSearch.coarseFaces = 1200;
+  auto res = runPipeline(input, o);
+  ASSERT_TRUE(res.isOk()) << res.status().message();
+  const RunStatistics& st = res->stats;
+  const auto& a = st.deviationSearch;
+  ASSERT_GE(a.size(), 3u);
+  EXPECT_LT(a[0].nf, 1800);
+  EXPECT_LT(a[1].nf, 1800);
+  const size_t closest = a[0].maxDeviation <= a[1].maxDeviation ? 0 : 1;
+  EXPECT_EQ(a[2].epsS, a[closest].epsS);
+  EXPECT_EQ(a.size(), closest == 0 ? 4u : 3u);  // then the remaining steps at the own tessellation
+  double best = 1e300;
+  for (size_t k = 2; k < a.size(); ++k) {
+    EXPECT_GT(a[k].nf, 1800) << k;
+    best = std::min(best, a[k].maxDeviation);
+  }
+  EXPECT_FALSE(st.deviationMet);
+  EXPECT_EQ(st.maxDeviation, best);
+  EXPECT_GT(st.nf, 1800);
+}
+
 // A target no attempt reaches: the closest attempt is kept and the miss is reported.
 TEST(DeviationSearch, KeepsTheClosestAttemptWhenNoneIsCloseEnough) {
   const InputSurface input = saddleInput();
