@@ -173,6 +173,17 @@ TEST(LaplacianSmoothing, ThirdOrderSmoothingRestoresAPlane) {
     for (int i = 0; i < g.n; ++i) EXPECT_NEAR(g.X(g.id(i, j), 2), g.z(i, j), 1e-9) << i << "," << j;
 }
 
+// L^3 X, each row from three umbrellas (independent of the sparse rows of the smoothing).
+MatX3 thirdOrderResidual(const std::vector<std::vector<int>>& nb, const MatX3& X) {
+  MatX3 U = X;
+  for (int k = 0; k < 3; ++k) {
+    MatX3 next(U.rows(), 3);
+    for (int v = 0; v < U.rows(); ++v) next.row(v) = umbrella(nb, U, v).transpose();
+    U = next;
+  }
+  return U;
+}
+
 // A grid on a cylinder of radius R (angle step a, height step h) with the uniform umbrellas of
 // the post-processing: the two boundary neighbours on the boundary.
 struct CylinderGrid {
@@ -249,13 +260,7 @@ TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
     c.rounds = 5;
     ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X, c).isOk());
     deviation.push_back(g.largestDeviation());
-    // (L^3 X)_v: three umbrellas.
-    MatX3 U = g.X;
-    for (int k = 0; k < 3; ++k) {
-      MatX3 next(U.rows(), 3);
-      for (int v = 0; v < U.rows(); ++v) next.row(v) = umbrella(g.nb, U, v).transpose();
-      U = next;
-    }
+    const MatX3 U = thirdOrderResidual(g.nb, g.X);
     double r = 0;
     for (int v = 0; v < U.rows(); ++v)
       if (free[v]) r = std::max(r, U.row(v).norm());
@@ -288,12 +293,7 @@ TEST(LaplacianSmoothing, ThirdOrderSmoothingSolvesTheFreeRowsWithBoundaryUmbrell
     }
   const MatX3 start = g.X;
   ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X).isOk());
-  MatX3 U = g.X;
-  for (int k = 0; k < 3; ++k) {
-    MatX3 next(U.rows(), 3);
-    for (int v = 0; v < U.rows(); ++v) next.row(v) = umbrella(g.nb, U, v).transpose();
-    U = next;
-  }
+  const MatX3 U = thirdOrderResidual(g.nb, g.X);
   int boundaryFree = 0;
   for (int v = 0; v < g.X.rows(); ++v) {
     if (free[v]) {
