@@ -30,6 +30,17 @@ PipelineOptions smallRun() {
   return o;
 }
 
+// The result of a search is the run made directly with its options (no search).
+void expectTheDirectRun(const InputSurface& input, const PipelineOptions& direct,
+                        const PipelineResult& searched) {
+  auto same = runPipeline(input, direct);
+  ASSERT_TRUE(same.isOk()) << same.status().message();
+  EXPECT_TRUE(same->stats.deviationSearch.empty());
+  EXPECT_EQ(same->mesh.vertices, searched.mesh.vertices);
+  EXPECT_EQ(same->mesh.faces, searched.mesh.faces);
+  EXPECT_EQ(same->mesh.faceFixed, searched.mesh.faceFixed);
+}
+
 // At the default eps_s the saddle is one patch about 4% of the diagonal away; asking for 2%
 // lowers eps_s by the factor until a run is within it, and keeps that run, which is the run
 // made directly at its eps_s.
@@ -60,12 +71,7 @@ TEST(DeviationSearch, LowersEpsSUntilTheMeshIsCloseEnough) {
 
   PipelineOptions direct = smallRun();
   direct.segmentation.epsS = a.back().epsS;
-  auto same = runPipeline(input, direct);
-  ASSERT_TRUE(same.isOk()) << same.status().message();
-  EXPECT_TRUE(same->stats.deviationSearch.empty());
-  EXPECT_EQ(same->mesh.vertices, res->mesh.vertices);
-  EXPECT_EQ(same->mesh.faces, res->mesh.faces);
-  EXPECT_EQ(same->mesh.faceFixed, res->mesh.faceFixed);
+  expectTheDirectRun(input, direct, res.value());
 }
 
 // On a tessellation finer than coarseFaces the steps are first taken at the coarse one; the run's
@@ -101,10 +107,7 @@ TEST(DeviationSearch, TakesTheStepsOnACoarserTessellationFirst) {
   PipelineOptions direct = smallRun();
   direct.targetFaces = 2400;
   direct.segmentation.epsS = st.epsS;
-  auto same = runPipeline(input, direct);
-  ASSERT_TRUE(same.isOk()) << same.status().message();
-  EXPECT_EQ(same->mesh.vertices, res->mesh.vertices);
-  EXPECT_EQ(same->mesh.faces, res->mesh.faces);
+  expectTheDirectRun(input, direct, res.value());
 }
 
 // No coarse step within the tolerance: the run's own tessellation starts at the closest coarse

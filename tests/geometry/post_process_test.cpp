@@ -215,6 +215,16 @@ struct CylinderGrid {
     if (q.norm() == 0) q = Vec3::UnitX();
     return R * q.normalized() + Vec3(0, 0, p.z());
   }
+  // Frees the vertices i in [i0, i1), j in [j0, j1) and moves them radially by up to 5% (noise).
+  std::vector<bool> freeNoisyBlock(int i0, int i1, int j0, int j1) {
+    std::vector<bool> free(n * n, false);
+    for (int j = j0; j < j1; ++j)
+      for (int i = i0; i < i1; ++i) {
+        free[id(i, j)] = true;
+        X.row(id(i, j)) *= 1.0 + 0.05 * std::sin(0.7 * i + 1.3 * j);
+      }
+    return free;
+  }
   double largestDeviation() const {
     double d = 0;
     for (int v = 0; v < X.rows(); ++v) d = std::max(d, (X.row(v).transpose() - closest(X.row(v).transpose())).norm());
@@ -244,12 +254,7 @@ TEST(LaplacianSmoothing, ClosenessKeepsAPlaneExact) {
 // smoothness (a larger L^3 residual at the free vertices).
 TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
   CylinderGrid g;
-  std::vector<bool> free(g.n * g.n, false);
-  for (int j = 0; j < 14; ++j)
-    for (int i = 4; i < 20; ++i) {
-      free[g.id(i, j)] = true;
-      g.X.row(g.id(i, j)) *= 1.0 + 0.05 * std::sin(0.7 * i + 1.3 * j);  // noise
-    }
+  const std::vector<bool> free = g.freeNoisyBlock(4, 20, 0, 14);
   const MatX3 start = g.X;
   std::vector<double> deviation, residual;
   for (double lambda : {0.0, 1e-7, 1e-5, 1e-3}) {
@@ -285,12 +290,7 @@ TEST(LaplacianSmoothing, ClosenessPullsAWideFillToTheDesign) {
 // the boundary, and the fixed vertices do not move.
 TEST(LaplacianSmoothing, ThirdOrderSmoothingSolvesTheFreeRowsWithBoundaryUmbrellas) {
   CylinderGrid g;
-  std::vector<bool> free(g.n * g.n, false);
-  for (int j = 0; j < 6; ++j)
-    for (int i = 6; i < 18; ++i) {
-      free[g.id(i, j)] = true;
-      g.X.row(g.id(i, j)) *= 1.0 + 0.05 * std::sin(0.7 * i + 1.3 * j);
-    }
+  const std::vector<bool> free = g.freeNoisyBlock(6, 18, 0, 6);
   const MatX3 start = g.X;
   ASSERT_TRUE(smoothThirdOrder(g.nb, free, g.X).isOk());
   const MatX3 U = thirdOrderResidual(g.nb, g.X);
