@@ -18,3 +18,7 @@ rotpatch_warnings(bench_segment)
 add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE rotpatch::exporters rotpatch::fabrication rotpatch::examples)
 rotpatch_warnings(bench_export)
+
+add_executable(bench_closeness bench_closeness.cpp)
+target_link_libraries(bench_closeness PRIVATE rotpatch::geometry rotpatch::examples)
+rotpatch_warnings(bench_closeness)

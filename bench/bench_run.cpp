@@ -188,42 +188,6 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
-  // The same target reached by the deviation search (--max-deviation 0.01): eps_s halved from the
-  // default until the largest deviation is under 1% of the diagonal, at the default tessellation
-  // (about 3,500 faces) and at about 20,000 (--target-faces): r = 1 - (k_f + n_t) / n_f rises
-  // with the faces per row.
-  std::printf("\nbench_run: deviation search to 1%% of the diagonal, with --preserve-boundary (pb) "
-              "or not, at about 3,500 and 20,000 faces (target_faces), one run each (t: all "
-              "attempts)\n");
-  std::printf("%-34s %8s %9s %4s %6s %5s %5s %6s %9s %9s %7s %8s\n", "input", "attempts", "eps_s",
-              "n_p", "n_f", "k_f", "n_t", "r", "rms/diag", "max/diag", "kink", "t (s)");
-  for (auto [targetFaces, keepBoundary] :
-       std::vector<std::pair<int, bool>>{{3500, false}, {3500, true}, {20000, false}, {20000, true}}) {
-    for (const Input& in : inputs) {
-      if (in.name != "roof" && in.name != "dome" && in.name != "saddle") continue;
-      if (!only.empty() && in.name.find(only) == std::string::npos) continue;
-      if (!in.surface) continue;
-      PipelineOptions o;
-      o.preserveBoundary = keepBoundary;
-      o.targetFaces = targetFaces;
-      o.deviationSearch.maxDeviation = 0.01;
-      const auto t0 = std::chrono::steady_clock::now();
-      auto res = runPipeline(in.surface.value(), o);
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::string name =
-          in.name + (keepBoundary ? " pb" : "") + " " + std::to_string(targetFaces) + " faces";
-      if (!res) {
-        std::printf("%-34s failed: %s\n", name.c_str(), res.status().message().c_str());
-        continue;
-      }
-      const RunStatistics& st = res->stats;
-      std::printf("%-34s %8zu %9.1e %4d %6d %5d %5d %6.3f %9.2e %9.2e %7.2f %8.2f%s%s\n",
-                  name.c_str(), st.deviationSearch.size(), st.epsS, st.np, st.nf, st.kf, st.nt, st.r,
-                  st.rmsDeviation, st.maxDeviation, st.maxKinkDeg, t,
-                  st.deviationMet ? "" : "  (not met: the closest attempt)",
-                  st.transitionConverged ? "" : "  (transition growth not converged)");
-      std::fflush(stdout);
-    }
-  }
+  // The tolerance search over the bench set: bench_closeness.
   return 0;
 }

@@ -118,7 +118,14 @@ std::string addPatchFit(const FitRegion& fr, const std::vector<int>& vmap,
     cj.push_back(id);
   }
   j["corners"] = cj;
+  // delta_b is the mean over the samples; the Eq. 7 sum is that times their number, and the
+  // default eps_s (0.0025 / 36) is the paper's 0.0025 on that sum.
+  const geometry::PatchFitOptions fitOptions;
+  const int samples = (fitOptions.nu + 1) * (fitOptions.nv + 1);
   j["delta_b"] = p->deltaB;
+  j["delta_b_normalisation"] = "mean";
+  j["delta_b_samples"] = samples;
+  j["delta_b_sum"] = p->deltaB * samples;
   j["delta_b_other_orientation"] = p->deltaBOther;
   nlohmann::json ctrl = nlohmann::json::array();
   const MatX3& c = rp.profile.controlPoints();
@@ -149,8 +156,11 @@ void printFit(const std::string& file, const geometry::GeneralFit& g,
   }
   if (j.contains("delta_b")) {
     std::cout << "  corners (input vertex indices): " << j["corners"].dump() << "\n"
-              << "  delta_b = " << j["delta_b"].get<double>() << " (normalised units; other "
-              << "orientation " << j["delta_b_other_orientation"].get<double>() << ")\n"
+              << "  delta_b = " << j["delta_b"].get<double>()
+              << " (mean squared distance over the " << j["delta_b_samples"].get<int>()
+              << " samples, normalised units; compared with eps_s as it is; the Eq. 7 sum is "
+              << j["delta_b_sum"].get<double>() << "; other orientation "
+              << j["delta_b_other_orientation"].get<double>() << ")\n"
               << "  patch: axis point " << j["patch"]["axis_point"].dump() << ", direction "
               << j["patch"]["axis_direction"].dump() << ", angles "
               << j["patch"]["angle0"].get<double>() << " to " << j["patch"]["angle1"].get<double>()

@@ -123,43 +123,73 @@ Status fabricateStage(const std::string& tmp, const RunConfig& cfg, StderrProgre
   return Status::ok();
 }
 
-/// The warnings and the summary of a run that is in place; the exit code (a failure where the
-/// deviation search missed its bound).
-int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineOptions& po,
-              const geometry::PipelineResult& res, const geometry::RunStatistics& stats,
-              const exporters::ExportReport& exported) {
+/// The one line on the tolerance: whether the result is within it, both ways, in input units
+/// as well ("" without a tolerance).
+std::string toleranceLine(const RunOpts& o, const geometry::RunStatistics& st, double diagonal,
+                          const std::string& unit) {
+  if (!(st.tolerance > 0)) return "";
+  auto pct = [](double f) {
+    std::ostringstream s;
+    s.precision(3);
+    s << f * 100 << "%";
+    return s.str();
+  };
+  auto len = [&](double f) {
+    std::ostringstream s;
+    s.precision(4);
+    s << f * diagonal << " " << unit;
+    return s.str();
+  };
+  std::ostringstream s;
+  s << o.mesh << ": tolerance " << pct(st.tolerance) << " of the diagonal (" << len(st.tolerance)
+    << ") " << (st.toleranceMet ? "met" : "NOT met") << ": Hausdorff " << pct(st.deviation.hausdorff())
+    << " (" << len(st.deviation.hausdorff()) << "; mesh to input " << pct(st.deviation.meshToInput.max)
+    << ", input to mesh " << pct(st.deviation.inputToMesh.max) << ")";
+  if (!st.toleranceSearch.empty()) {
+    int failed = 0;
+    for (const auto& a : st.toleranceSearch) failed += !a.failure.empty();
+    s << ", eps_s " << st.epsS << " after " << st.toleranceSearch.size() << " attempts";
+    if (failed > 0) s << " (" << failed << " without a quad layout)";
+  }
+  return s.str();
+}
+
+/// The warnings and the summary of a run that is in place; the exit code (1 where the result is
+/// not within the tolerance).
+int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineResult& res,
+              const geometry::RunStatistics& stats, const exporters::ExportReport& exported,
+              double diagonal) {
   const geometry::SymmetryDetection& sym = res.symmetry;
   if (!res.layout.converged) warn(o.mesh + ": " + res.layout.message);
-  const bool searchMissed = !stats.deviationSearch.empty() && !stats.deviationMet;
-  if (searchMissed) {
-    std::ostringstream s;
-    s << o.mesh << ": no attempt of the deviation search came within "
-      << po.deviationSearch.maxDeviation << " of the diagonal (" << stats.deviationSearch.size()
-      << " attempts down to eps_s " << stats.deviationSearch.back().epsS
-      << "); kept the closest, eps_s " << stats.epsS << ", largest deviation "
-      << stats.maxDeviation;
-    warn(s.str());
-  }
   for (const auto& p : exported.totals.unplacedParts)
     warn(p + " is larger than a sheet: not nested");
+  // The default unit "mm" is also what a file without --units is taken as: say "input units".
+  const std::string unit = cfg.fabrication.units == "mm" ? "input units" : cfg.fabrication.units;
+  const std::string tolerance = toleranceLine(o, stats, diagonal, unit);
+  if (!stats.toleranceMet) warn(tolerance + "; kept the closest result");
   if (!globalOptions().quiet) {
     std::ostringstream s;
     s.precision(4);
     s << "rotpatch: " << o.mesh << ": n_p " << stats.np << ", n_f " << stats.nf << ", k_f "
-      << stats.kf << ", n_t " << stats.nt << ", r " << stats.r << "; deviation rms "
-      << stats.rmsDeviation << ", max " << stats.maxDeviation << " of the diagonal; largest kink "
-      << stats.maxKinkDeg << " deg; " << stats.tSeconds << " s";
+      << stats.kf << ", n_t " << stats.nt << ", r " << stats.r << "; deviation both ways "
+      << stats.deviation.hausdorff() << " of the diagonal; largest kink " << stats.maxKinkDeg
+      << " deg, largest dihedral " << stats.maxDihedralDeg << " deg; " << stats.tSeconds << " s";
     if (sym.found) s << "; mirror symmetric about the " << sym.axis << " plane";
-    if (!stats.deviationSearch.empty())
-      s << "; eps_s " << stats.epsS << " after " << stats.deviationSearch.size()
-        << " attempts of the deviation search";
+    if (stats.toleranceMet && !tolerance.empty()) s << "\nrotpatch: " << tolerance;
     s << "\nrotpatch: wrote " << o.out << "/{quadmesh.obj, patches.json, patches_tessellated.obj, "
       << "layout.json, layout.obj, field.obj, report.json, config.json"
       << (cfg.pictures ? ", pictures/" : "") << (cfg.fabricate ? ", fab/" : "") << "}";
     std::cerr << s.str() << std::endl;
   }
   if (cfg.fabricate) printExportReport(o.out + "/fab", exported);
-  return searchMissed ? kExitFailure : kExitOk;
+  return stats.toleranceMet ? kExitOk : kExitFailure;
+}
+
+/// The input's bounding-box diagonal in its own unit.
+double inputDiagonal(const geometry::InputSurface& in) {
+  Eigen::AlignedBox3d box;
+  for (auto v : in.mesh.vertices()) box.extend(toEigen(in.mesh.point(v)));
+  return in.transform.lengthToInput(box.diagonal().norm());
 }
 
 int runCommand(const RunOpts& o) {
@@ -194,6 +224,14 @@ int runCommand(const RunOpts& o) {
   if (interruptRequested()) return fail(Status::interrupted("run: interrupted"));
 
   geometry::PipelineOptions po = cfg.pipeline;
+  const double diagonal = inputDiagonal(in.value());
+  auto tolerance = parseTolerance(cfg.tolerance);
+  if (!tolerance) return fail(tolerance.status());
+  po.tolerance = resolveTolerance(tolerance.value(), diagonal, unitInMm(cfg.fabrication.units));
+  if (!(po.tolerance < 1))
+    return fail(Status::invalidInput(o.mesh + ": tolerance '" + cfg.tolerance +
+                                     "' is not below the input's diagonal (" +
+                                     std::to_string(diagonal) + ")"));
   po.edgeLength = cfg.edgeLength > 0 ? in->transform.lengthToNormalized(cfg.edgeLength) : 0.0;
   po.progress = &progress;
   auto res = runPipeline(in.value(), po);
@@ -226,14 +264,14 @@ int runCommand(const RunOpts& o) {
   }
   stats.tSeconds = 0;
   for (const auto& s : stats.stages) stats.tSeconds += s.second;
-  st = writeReportJson(tmp + "/report.json", stats);
+  st = writeReportJson(tmp + "/report.json", stats, diagonal);
   if (!st) return fail(st);
   progress.finish();
   // Last chance to stop: nothing has been moved into place yet.
   if (interruptRequested()) return fail(Status::interrupted("run: interrupted"));
   st = staged.commit();
   if (!st) return reportFailure(st);
-  return finishRun(o, cfg, po, res.value(), stats, exported);
+  return finishRun(o, cfg, res.value(), stats, exported, diagonal);
 }
 
 }  // namespace

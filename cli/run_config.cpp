@@ -1,5 +1,6 @@
 #include "cli/run_config.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +19,13 @@ namespace {
 using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
+
+// A fraction of the diagonal as tolerance text ("0.5%"), for the retired max_deviation.
+std::string toleranceText(double fraction) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g%%", fraction * 100.0);
+  return buf;
+}
 
 // Degrees shown with 12 significant digits, so that 50 * pi / 180 prints as 50 and reads back
 // as the same double.
@@ -202,7 +210,9 @@ void addRemeshingOptions(std::vector<ConfigOption>& v) {
 /// [segmentation]: eps_s, the seed and the local direction fits (directions).
 void addDirectionOptions(std::vector<ConfigOption>& v) {
   v.push_back(real("segmentation.eps_s", "3.3, 4",
-                   "epsilon_s: bound on delta_b of every patch, normalised units (mean squared distance)",
+                   "epsilon_s: bound on delta_b (mean squared distance over the samples, normalised "
+                   "units); default the paper's 0.0025 over 36 samples; with a tolerance, where its search "
+                   "starts (times tolerance_start); given as --eps-s, one run at it",
                    REF(double, pipeline.segmentation.epsS), 0, 1, true, "--eps-s"));
   v.push_back(integer("segmentation.seed", "impl.",
                       "seed of the face sample and of the interior path sources",
@@ -451,7 +461,7 @@ void addPostProcessingOptions(std::vector<ConfigOption>& v) {
                    REF(double, pipeline.post.closeness), 0, kInf, false));
 }
 
-/// [options]: boundary, symmetry, iteration, deviation search and threads.
+/// [options]: boundary, symmetry, iteration, the tolerance and its search, threads.
 void addStrategyOptions(std::vector<ConfigOption>& v) {
   v.push_back(boolean("options.preserve_boundary", "4.1",
                       "keep the boundary: larger closeness weights on it, its vertices kept on it, its "
@@ -480,23 +490,42 @@ void addStrategyOptions(std::vector<ConfigOption>& v) {
   v.push_back(integer("options.iterate", "4.1",
                       "further rounds of the iterative strategy (the smoothed mesh as target)",
                       REF(int, pipeline.iterate), 0, 100, "--iterate"));
-  v.push_back(real("options.max_deviation", "impl.",
-                   "deviation search: eps_s lowered (times deviation_factor) until the largest "
-                   "deviation is at most this (of the diagonal); 0: off, one run at eps_s",
-                   REF(double, pipeline.deviationSearch.maxDeviation), 0, 1, false,
-                   "--max-deviation"));
-  v.push_back(real("options.deviation_factor", "impl.",
-                   "deviation search: factor on eps_s between attempts",
-                   REF(double, pipeline.deviationSearch.factor), 0, 0.95, true));
-  v.push_back(integer("options.deviation_attempts", "impl.",
-                      "deviation search: steps of eps_s at most (the first at eps_s), at each "
-                      "tessellation",
-                      REF(int, pipeline.deviationSearch.maxAttempts), 1, 100));
-  v.push_back(integer("options.deviation_coarse_faces", "impl.",
-                      "deviation search: on a finer tessellation the steps are taken at about "
+  {
+    ConfigOption o = text("options.tolerance", "impl.",
+                          "design tolerance, both ways: \"1%\" of the bounding-box diagonal, a "
+                          "length with a unit (\"20mm\") or in the input's unit (\"0.05\"); \"0\": none",
+                          REF(std::string, tolerance), "--tolerance");
+    auto base = o.set;
+    o.set = [base](RunConfig& c, const json& j) -> std::string {
+      if (!j.is_string()) return "expected a string such as \"1%\" or \"20mm\"";
+      auto t = parseTolerance(j.get<std::string>());
+      if (!t) return t.status().message();
+      return base(c, j);
+    };
+    v.push_back(o);
+  }
+  v.push_back(boolean("options.tolerance_search", "impl.",
+                      "search eps_s for the most repetition within the tolerance (false, or an "
+                      "explicit --eps-s: one run at eps_s, checked against the tolerance)",
+                      REF(bool, pipeline.toleranceSearch.enabled)));
+  v.push_back(real("options.tolerance_start", "impl.",
+                   "tolerance search: the first eps_s is segmentation.eps_s times this",
+                   REF(double, pipeline.toleranceSearch.startFactor), 0, 1e6, true));
+  v.push_back(real("options.tolerance_factor", "impl.",
+                   "tolerance search: factor on eps_s between attempts",
+                   REF(double, pipeline.toleranceSearch.factor), 0, 0.95, true));
+  v.push_back(integer("options.tolerance_attempts", "impl.",
+                      "tolerance search: steps of eps_s at most, at each tessellation",
+                      REF(int, pipeline.toleranceSearch.maxAttempts), 1, 100));
+  v.push_back(integer("options.tolerance_patience", "impl.",
+                      "tolerance search: further steps after the first within the tolerance "
+                      "(the one with the largest r is kept)",
+                      REF(int, pipeline.toleranceSearch.patience), 0, 100));
+  v.push_back(integer("options.tolerance_coarse_faces", "impl.",
+                      "tolerance search: on a finer tessellation the steps are taken at about "
                       "this many faces first, then at the run's own from the step within (0: "
                       "every step at the run's own)",
-                      REF(int, pipeline.deviationSearch.coarseFaces), 0, 100000000));
+                      REF(int, pipeline.toleranceSearch.coarseFaces), 0, 100000000));
   v.push_back(integer("options.threads", "impl.",
                       "threads (0: all); the result does not depend on it",
                       REF(int, pipeline.threads), 0, 1024, "--threads"));
@@ -727,11 +756,66 @@ nlohmann::json configToJson(const RunConfig& config) {
   return j;
 }
 
+double unitInMm(const std::string& unit) {
+  if (unit == "mm") return 1.0;
+  if (unit == "cm") return 10.0;
+  if (unit == "m") return 1000.0;
+  return 0.0;
+}
+
+Result<Tolerance> parseTolerance(const std::string& text) {
+  auto bad = [&](const std::string& why) {
+    return Status::invalidInput("tolerance '" + text + "': " + why);
+  };
+  std::string t;
+  for (char ch : text)
+    if (!std::isspace(static_cast<unsigned char>(ch))) t += ch;
+  if (t.empty()) return bad("expected \"1%\", a length such as \"20mm\" or a number");
+  Tolerance out;
+  std::string suffix;
+  for (const char* u : {"%", "mm", "cm", "m"}) {
+    const std::string su(u);
+    if (t.size() > su.size() && t.compare(t.size() - su.size(), su.size(), su) == 0) {
+      suffix = su;
+      break;
+    }
+  }
+  const std::string number = t.substr(0, t.size() - suffix.size());
+  char* end = nullptr;
+  const double v = std::strtod(number.c_str(), &end);
+  if (number.empty() || !end || *end != '\0')
+    return bad("expected \"1%\", a length such as \"20mm\" or a number");
+  if (!std::isfinite(v) || v < 0) return bad("must be zero or positive and finite");
+  if (suffix == "%") {
+    if (!(v < 100)) return bad("must be below 100%");
+    out.kind = Tolerance::Kind::kFraction;
+    out.value = v / 100.0;
+  } else {
+    out.kind = Tolerance::Kind::kLength;
+    out.value = v;
+    out.unitMm = suffix.empty() ? 0.0 : unitInMm(suffix);
+  }
+  return out;
+}
+
+double resolveTolerance(const Tolerance& t, double diagonal, double inputUnitMm) {
+  if (t.kind == Tolerance::Kind::kFraction) return t.value;
+  if (!(diagonal > 0)) return 0.0;
+  const double inInputUnits =
+      t.unitMm > 0 && inputUnitMm > 0 ? t.value * t.unitMm / inputUnitMm : t.value;
+  return inInputUnits / diagonal;
+}
+
 Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) return Status::invalidInput(source + ": expected an object of option tables");
   std::vector<std::pair<std::string, json>> values;
   flatten(j, "", values);
-  for (const auto& [key, value] : values) {
+  for (auto [key, value] : values) {
+    // Retired: options.max_deviation (a fraction of the diagonal) is read as options.tolerance.
+    if (key == "options.max_deviation" && value.is_number()) {
+      key = "options.tolerance";
+      value = toleranceText(value.get<double>());
+    }
     const ConfigOption* option = nullptr;
     for (const auto& o : configOptions())
       if (o.key == key) option = &o;
@@ -832,6 +916,8 @@ void RunFlags::add(CLI::App* cmd) {
   cmd->add_flag("--dxf", *dxfOnly_, "With --fabricate: the DXF sheets (only, unless --step)");
   cmd->add_flag("--ap242", "STEP AP242 instead of AP214 (config export.step_schema)");
   cmd->add_flag("--no-diagonals", "Square frames without diagonal webs (config fabrication.diagonals)");
+  cmd->add_option("--max-deviation", *maxDeviation_,
+                  "Retired alias of --tolerance as a fraction of the diagonal (0.01 = --tolerance 1%)");
 }
 
 Result<RunConfig> RunFlags::resolve() const {
@@ -849,6 +935,16 @@ Result<RunConfig> RunFlags::resolve() const {
   }
   for (const auto& [o, value] : switches_)
     if (*value) o->set(c, json(true));
+  // An explicit --eps-s runs once at that value: no tolerance search.
+  if (cmd_->get_option("--eps-s")->count() > 0) c.pipeline.toleranceSearch.enabled = false;
+  if (cmd_->get_option("--max-deviation")->count() > 0) {
+    if (!(*maxDeviation_ >= 0 && *maxDeviation_ < 1))
+      return Status::invalidInput("--max-deviation: must be at least 0 and below 1 (a fraction of "
+                                  "the diagonal; --tolerance replaces it)");
+    if (cmd_->get_option("--tolerance")->count() > 0)
+      return Status::invalidInput("--max-deviation: retired alias of --tolerance; give only one");
+    c.tolerance = toleranceText(*maxDeviation_);
+  }
   if (cmd_->get_option("--sheet")->count() > 0) {
     ExportFlags f;
     f.sheet = *sheet_;

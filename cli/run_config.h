@@ -28,6 +28,10 @@ struct RunConfig {
       pipeline;  ///< Sections 3-4 (pipeline.edgeLength is set from edgeLength)
   /// l* in the input's units (Section 3.5, 4.1); 0: about pipeline.targetFaces faces.
   double edgeLength = 0.0;
+  /// The design tolerance (parseTolerance): "1%" of the bounding-box diagonal, a length with a
+  /// unit ("20mm", "0.02m") or a bare length in the input's unit; "0": none. Resolved into
+  /// pipeline.tolerance once the input is loaded (resolveTolerance).
+  std::string tolerance = "1%";
   bool pictures = true;        ///< DIR/pictures/*.png, *.svg
   int pictureWidth = 1000;     ///< pixels
   int pictureHeight = 750;
@@ -35,6 +39,24 @@ struct RunConfig {
   fabrication::FabricationOptions fabrication;
   exporters::ExportOptions exportOptions;
 };
+
+/// A design tolerance as written: a fraction of the diagonal, or a length.
+struct Tolerance {
+  enum class Kind { kFraction, kLength } kind = Kind::kFraction;
+  double value = 0.01;  ///< the fraction, or the length in `unitMm` (0: the input's unit)
+  double unitMm = 0.0;  ///< mm per unit of a length with a unit ("mm" 1, "cm" 10, "m" 1000)
+};
+
+/// Parses "1%", "0.5 %", "20mm", "2cm", "0.02m" or a bare number (a length in the input's
+/// unit). Errors (kInvalidInput): anything else, non-finite or negative values, 100% or more.
+Result<Tolerance> parseTolerance(const std::string& text);
+
+/// The tolerance as a fraction of the diagonal: `diagonal` is the input's bounding-box diagonal
+/// in its own unit, `inputUnitMm` the mm per input unit (fabrication.units).
+double resolveTolerance(const Tolerance& t, double diagonal, double inputUnitMm);
+
+/// mm per unit for "m", "cm", "mm" (0 for anything else).
+double unitInMm(const std::string& unit);
 
 /// One option of the configuration.
 struct ConfigOption {
@@ -85,6 +107,7 @@ class RunFlags {
   std::shared_ptr<std::string> sheet_ = std::make_shared<std::string>();
   std::shared_ptr<bool> stepOnly_ = std::make_shared<bool>(false);
   std::shared_ptr<bool> dxfOnly_ = std::make_shared<bool>(false);
+  std::shared_ptr<double> maxDeviation_ = std::make_shared<double>(0.0);
 };
 
 }  // namespace rotpatch::cli

@@ -258,27 +258,48 @@ std::string statsSection(const json& rep) {
   h << "<p class=\"note\">n_p patches; n_f faces; k_f rows of congruent fixed faces (one shape each); "
        "n_t transition faces; r = 1 &minus; (k_f + n_t) / n_f, the reduction of distinct face "
        "shapes; E_c, E_g, E_n closeness, gap and normal energies (normalised units).</p>\n";
-  h << "<table>\n<tr><th class=\"l\">deviation from the input (of the bounding-box diagonal)</th>"
-       "<th>RMS</th><th>largest</th></tr>\n<tr><td class=\"l\">final mesh to input</td><td>"
-    << num(rep.value("rms_deviation", json())) << "</td><td>"
-    << num(rep.value("max_deviation", json())) << "</td></tr>\n</table>\n";
+  const json dev = rep.value("deviation", json::object());
+  const json units = dev.value("in_input_units", json::object());
+  auto side = [&](const char* key, const char* label) {
+    const json d = dev.value(key, json::object()), u = units.value(key, json::object());
+    h << "<tr><td class=\"l\">" << label << "</td><td>" << num(d.value("rms", json())) << "</td><td>"
+      << num(d.value("max", json())) << "</td><td>" << num(u.value("max", json())) << "</td></tr>\n";
+  };
+  h << "<table>\n<tr><th class=\"l\">distance from the input, both ways</th><th>RMS (of the "
+       "diagonal)</th><th>largest (of the diagonal)</th><th>largest (input units)</th></tr>\n";
+  if (dev.is_object() && dev.contains("mesh_to_input")) {
+    side("mesh_to_input", "final mesh to input");
+    side("input_to_mesh", "input to final mesh");
+    h << "<tr><td class=\"l\">Hausdorff</td><td></td><td>" << num(dev.value("hausdorff", json()))
+      << "</td><td>" << num(units.value("hausdorff", json())) << "</td></tr>\n";
+  } else {
+    h << "<tr><td class=\"l\">final mesh to input</td><td>" << num(rep.value("rms_deviation", json()))
+      << "</td><td>" << num(rep.value("max_deviation", json())) << "</td><td></td></tr>\n";
+  }
+  h << "</table>\n";
+  if (dev.is_object() && dev.value("tolerance", json()).is_number())
+    h << "<p><b>Tolerance " << num(dev.value("tolerance", json())) << " of the diagonal ("
+      << num(units.value("tolerance", json())) << " input units): "
+      << (dev.value("met", false) ? "met" : "NOT met") << ".</b></p>\n";
   h << "<p>Largest kink across a former seam: " << num(rep.value("max_kink_deg", json()), "%.3g")
-    << "&deg;.</p>\n";
-  if (rep.contains("deviation_search") && rep["deviation_search"].is_array()) {
-    h << "<h3>Deviation search (--max-deviation)</h3>\n<table>\n<tr><th>eps_s</th><th>n_p</th>"
-         "<th>r</th><th>largest deviation</th><th>seconds</th><th class=\"l\"></th></tr>\n";
-    for (const json& a : rep["deviation_search"]) {
-      const bool kept = a.value("eps_s", json()) == rep.value("eps_s", json());
+    << "&deg;; largest dihedral angle between neighbouring faces: "
+    << num(rep.value("max_dihedral_deg", json()), "%.3g") << "&deg;.</p>\n";
+  if (rep.contains("tolerance_search") && rep["tolerance_search"].is_array()) {
+    h << "<h3>Tolerance search</h3>\n<table>\n<tr><th>eps_s</th><th>n_p</th><th>n_f</th>"
+         "<th>r</th><th>Hausdorff</th><th>seconds</th><th class=\"l\"></th></tr>\n";
+    for (const json& a : rep["tolerance_search"]) {
+      const bool coarse = a.value("coarse", false);
+      const bool kept = !coarse && a.value("eps_s", json()) == rep.value("eps_s", json());
+      std::string note = kept ? "kept" : coarse ? "coarse step" : "";
+      if (a.contains("failure")) note = "no layout: " + a.value("failure", std::string());
       h << "<tr><td>" << num(a.value("eps_s", json())) << "</td><td>"
-        << num(a.value("n_p", json()), "%.0f") << "</td><td>" << num(a.value("r", json()), "%.3f")
-        << "</td><td>" << num(a.value("max_deviation", json())) << "</td><td>"
-        << num(a.value("t_seconds", json()), "%.1f") << "</td><td class=\"l\">"
-        << (kept ? "kept" : "") << "</td></tr>\n";
+        << num(a.value("n_p", json()), "%.0f") << "</td><td>" << num(a.value("n_f", json()), "%.0f")
+        << "</td><td>" << num(a.value("r", json()), "%.3f") << "</td><td>"
+        << num(a.value("hausdorff", json())) << "</td><td>" << num(a.value("t_seconds", json()), "%.1f")
+        << "</td><td class=\"l\">" << escape(note) << "</td></tr>\n";
     }
-    h << "</table>\n<p class=\"note\">"
-      << (rep.value("deviation_met", false) ? "The result kept is the first run within the tolerance."
-                                            : "No run was within the tolerance: the closest is kept.")
-      << "</p>\n";
+    h << "</table>\n<p class=\"note\">The result kept has the largest r among the runs within the "
+         "tolerance, or, if none is, the smallest Hausdorff distance.</p>\n";
   }
   return h.str();
 }

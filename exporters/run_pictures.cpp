@@ -128,9 +128,17 @@ RunPictures runPictures(const geometry::InputSurface& input, const geometry::Pip
     p.hasColourBar = true;
     p.colourBar = {"distance / diagonal", 0.0, top, scale};
     p.title = "Deviation of the final mesh from the input";
-    p.notes = {"RMS " + fmt("%.3g", st.rmsDeviation) + ", largest " + fmt("%.3g", st.maxDeviation) +
-               " of the bounding-box diagonal (" + fmt("%.3g", st.maxDeviation * tf.lengthToInput(diag)) +
-               " input units); colours: per face the mean of its corners"};
+    const double unit = tf.lengthToInput(diag);
+    const auto& dev = st.deviation;
+    p.notes = {"mesh to input: RMS " + fmt("%.3g", dev.meshToInput.rms) + ", largest " +
+                   fmt("%.3g", dev.meshToInput.max) + "; input to mesh: largest " +
+                   fmt("%.3g", dev.inputToMesh.max) + " (of the bounding-box diagonal)",
+               "Hausdorff " + fmt("%.3g", dev.hausdorff()) + " = " + fmt("%.3g", dev.hausdorff() * unit) +
+                   " input units" +
+                   (st.tolerance > 0 ? std::string(", tolerance ") + fmt("%.3g", st.tolerance * unit) +
+                                           (st.toleranceMet ? " met" : " NOT met")
+                                     : std::string()) +
+                   "; colours: per face the mean of its corners"};
     out.names.push_back("deviation");
     out.pictures.push_back(std::move(p));
   }

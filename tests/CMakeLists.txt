@@ -36,7 +36,8 @@ add_executable(geometry_tests
   geometry/optimisation/symmetry_test.cpp
   geometry/meshing/post_process_test.cpp
   geometry/meshing/tessellation_test.cpp
-  geometry/pipeline/deviation_search_test.cpp
+  geometry/pipeline/run_statistics_test.cpp
+  geometry/pipeline/tolerance_search_test.cpp
   geometry/pipeline/pipeline_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE rotpatch::geometry rotpatch::cad_input

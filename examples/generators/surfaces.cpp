@@ -175,6 +175,13 @@ SurfaceFn twistedRibbon(double length, double width, double twist) {
   };
 }
 
+SurfaceFn enneperSaddle(double size, double extent) {
+  return [=](double u, double v) -> Vec3 {
+    const double a = extent * (2 * u - 1), b = extent * (2 * v - 1);
+    return size * Vec3(a - a * a * a / 3 + a * b * b, b - b * b * b / 3 + b * a * a, a * a - b * b);
+  };
+}
+
 SurfaceFn flatSheet(double size) {
   return [=](double u, double v) -> Vec3 { return Vec3(size * u, 0.7 * size * v, 0.0); };
 }

@@ -64,6 +64,10 @@ SurfaceFn monkeySaddle(double size = 10.0, double height = 3.0);
 /// A ribbon (length x width) twisted by `twist` radians about its centre line (a helicoid
 /// piece): its cross-sections turn along it, which no rotational patch follows.
 SurfaceFn twistedRibbon(double length = 10.0, double width = 6.0, double twist = 1.5 * M_PI);
+/// A piece of Enneper's minimal surface over the parameter square [-extent, extent]^2, scaled
+/// by `size`: a saddle of zero mean curvature whose boundary curves wave in and out (the image
+/// of the square's sides), like the minimal-surface designs of form finding.
+SurfaceFn enneperSaddle(double size = 5.0, double extent = 1.2);
 /// A flat rectangle (size x 0.7 size) in the plane z = 0.
 SurfaceFn flatSheet(double size = 10.0);
 

@@ -120,23 +120,11 @@ bool betterMesh(const QuadMesh& a, const QuadMesh& b) {
 }  // namespace
 
 void retargetToMesh(PatchAssembly& as, const QuadMesh& mesh, const std::vector<PatchGrid>& grids) {
-  IndexedTriangles t;
-  t.vertices = mesh.vertices;
-  t.faces.resize(2 * static_cast<Eigen::Index>(mesh.faces.size()), 3);
+  IndexedTriangles t = quadMeshTriangles(mesh);  // triangles 2f and 2f + 1 of quad f
   for (auto& tg : as.targets) tg.faces.clear();
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& q = mesh.faces[f];
-    auto X = [&](int i) -> Vec3 { return mesh.vertices.row(q[i]).transpose(); };
-    const Eigen::Index r = 2 * static_cast<Eigen::Index>(f);
-    if ((X(2) - X(0)).norm() <= (X(3) - X(1)).norm()) {
-      t.faces.row(r) << q[0], q[1], q[2];
-      t.faces.row(r + 1) << q[0], q[2], q[3];
-    } else {
-      t.faces.row(r) << q[0], q[1], q[3];
-      t.faces.row(r + 1) << q[1], q[2], q[3];
-    }
-    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(r));
-    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(r + 1));
+    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(2 * f));
+    as.targets[mesh.facePatch[f]].faces.push_back(static_cast<int>(2 * f + 1));
   }
   for (int p = 0; p < as.numPatches(); ++p) {
     const PatchGrid& g = grids[p];
@@ -240,15 +228,22 @@ struct RoundRunner {
 };
 
 // Table 1's statistics and the deviations of the final mesh (the stage "statistics").
-void fillStatistics(const PatchAssembly& as, const TriangleSet& inputSet, double diag,
-                    PipelineResult& res) {
+void fillStatistics(const PatchAssembly& as, const TriangleSet& inputSet, const TriMesh& input,
+                    double diag, double tolerance, PipelineResult& res) {
   RunStatistics& st = res.stats;
   st.np = as.numPatches();
   countShapes(res.mesh, st);
   st.Ec = res.optimization.final.Ec;
   st.Eg = res.optimization.final.Eg;
   st.En = res.optimization.final.En;
-  deviationStats(res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, diag, st);
+  st.diagonal = diag;
+  st.deviation = twoSidedDeviation(
+      res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, vertexMatrix(input), diag);
+  st.rmsDeviation = st.deviation.meshToInput.rms;
+  st.maxDeviation = st.deviation.meshToInput.max;
+  st.tolerance = tolerance;
+  st.toleranceMet = !(tolerance > 0) || st.deviation.hausdorff() <= tolerance;
+  st.maxDihedralDeg = maxDihedralDegrees(res.mesh);
   st.maxKinkDeg = maxKinkDegrees(res.mesh);
   st.foldTermUsed = res.foldTermUsed;
   st.rowsAligned = std::any_of(res.grids.begin(), res.grids.end(), [](const PatchGrid& g) {
@@ -327,7 +322,7 @@ Result<PipelineResult> runFromAssembly(const InputSurface& input, PatchAssembly 
   reportProgress(progress, "statistics", 0.0);
   ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "statistics"));
   sw.lap();
-  fillStatistics(as, inputSet, diag, res);
+  fillStatistics(as, inputSet, input.mesh, diag, options.tolerance, res);
   addStage(stages, "statistics", sw.lap());
   reportProgress(progress, "statistics", 1.0);
   RunStatistics& st = res.stats;
@@ -424,15 +419,159 @@ Result<PipelineResult> runRemeshed(const InputSurface& input, const TriMesh& sur
 
 }  // namespace
 
+namespace {
+
+Status validateSearch(const PipelineOptions& options) {
+  const ToleranceSearchOptions& search = options.toleranceSearch;
+  if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance))
+    return Status::invalidInput("run: the tolerance must be >= 0 and finite");
+  if (!(options.tolerance < 1))
+    return Status::invalidInput("run: the tolerance must be below the whole diagonal (1)");
+  if (!(search.startFactor > 0) || !std::isfinite(search.startFactor))
+    return Status::invalidInput("run: the start factor of the tolerance search must be > 0");
+  if (!(search.factor > 0 && search.factor < 1))
+    return Status::invalidInput("run: the eps_s factor of the tolerance search must be in (0, 1)");
+  if (search.maxAttempts < 1)
+    return Status::invalidInput("run: the tolerance search needs at least one attempt");
+  if (search.patience < 0)
+    return Status::invalidInput("run: the patience of the tolerance search must be >= 0");
+  if (search.coarseFaces < 0)
+    return Status::invalidInput("run: the coarse faces of the tolerance search must be >= 0");
+  return Status::ok();
+}
+
+// Whether a (within the tolerance) is a better result than b: the larger r, then the closer.
+bool moreRepetition(const RunStatistics& a, const RunStatistics& b) {
+  if (a.r != b.r) return a.r > b.r;
+  return a.deviation.hausdorff() < b.deviation.hausdorff();
+}
+
+// The ladder of ToleranceSearchOptions over runRemeshed.
+class ToleranceSearch {
+ public:
+  ToleranceSearch(const InputSurface& input, const TriMesh& surface, const SymmetryDetection& sym,
+                  const PipelineOptions& options, std::vector<std::pair<std::string, double>> stages)
+      : input_(input), surface_(surface), sym_(sym), options_(options), stages_(std::move(stages)) {}
+
+  Result<PipelineResult> run() {
+    const ToleranceSearchOptions& search = options_.toleranceSearch;
+    double eps = options_.segmentation.epsS * search.startFactor;
+    const double fineLength = options_.edgeLength > 0
+                                  ? options_.edgeLength
+                                  : defaultEdgeLength(input_.mesh, options_.targetFaces);
+    const double coarseLength =
+        search.coarseFaces > 0 ? defaultEdgeLength(input_.mesh, search.coarseFaces) : 0.0;
+    if (coarseLength > 1.05 * fineLength) eps = coarseLadder(eps, coarseLength);
+    ROTPATCH_RETURN_IF_ERROR(fineLadder(eps));
+    if (!kept_) return lastFailure_;
+    double others = -keptSeconds_;  // the attempts not kept
+    for (const ToleranceAttempt& a : attempts_) others += a.seconds;
+    RunStatistics& st = kept_->stats;
+    st.toleranceSearch = attempts_;
+    addStage(st.stages, "tolerance_search", others);
+    st.tSeconds = 0.0;
+    for (const auto& s : st.stages) st.tSeconds += s.second;
+    return std::move(kept_.value());
+  }
+
+ private:
+  // One attempt at eps_s `eps` and edge length `length` (0: the run's own); a failed
+  // segmentation is recorded and gives an empty result, other errors are returned.
+  Result<std::optional<PipelineResult>> attempt(double eps, double length, bool coarse) {
+    PipelineOptions o = options_;
+    o.segmentation.epsS = eps;
+    if (length > 0) o.edgeLength = length;
+    Stopwatch sw;
+    auto res = runRemeshed(input_, surface_, sym_, o, stages_);
+    ToleranceAttempt a;
+    a.epsS = eps;
+    a.coarse = coarse;
+    a.seconds = sw.lap();
+    if (!res) {
+      if (res.status().code() != ErrorCode::kInfeasible) return res.status();
+      a.failure = res.status().message();
+      lastFailure_ = res.status();
+      attempts_.push_back(a);
+      return std::optional<PipelineResult>();
+    }
+    const RunStatistics& st = res->stats;
+    a.np = st.np;
+    a.nf = st.nf;
+    a.r = st.r;
+    a.hausdorff = st.deviation.hausdorff();
+    attempts_.push_back(a);
+    return std::optional<PipelineResult>(std::move(res.value()));
+  }
+
+  // Coarse steps from eps down until one is within the tolerance; returns where the fine steps
+  // start (that step's eps_s, or the closest coarse step's).
+  double coarseLadder(double eps, double length) {
+    const ToleranceSearchOptions& search = options_.toleranceSearch;
+    double closestEps = eps, closest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < search.maxAttempts; ++k, eps *= search.factor) {
+      auto res = attempt(eps, length, true);
+      if (!res) return closestEps;  // the fine steps report the error
+      if (!res->has_value()) continue;
+      const double h = res->value().stats.deviation.hausdorff();
+      if (h < closest) {
+        closest = h;
+        closestEps = eps;
+      }
+      if (h <= options_.tolerance) break;
+    }
+    return closestEps;
+  }
+
+  Status fineLadder(double eps) {
+    const ToleranceSearchOptions& search = options_.toleranceSearch;
+    int sinceWithin = -1, noCloser = 0;
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < search.maxAttempts; ++k, eps *= search.factor) {
+      auto res = attempt(eps, 0.0, false);
+      if (!res) return res.status();
+      reportProgress(options_.progress, "tolerance_search",
+                     static_cast<double>(k + 1) / search.maxAttempts);
+      if (sinceWithin >= 0) ++sinceWithin;
+      if (res->has_value()) {
+        PipelineResult& r = res->value();
+        const bool within = r.stats.toleranceMet;
+        if (within && sinceWithin < 0) sinceWithin = 0;
+        const bool better =
+            !kept_ ||
+            (within ? !kept_->stats.toleranceMet || moreRepetition(r.stats, kept_->stats)
+                    : !kept_->stats.toleranceMet &&
+                          r.stats.deviation.hausdorff() < kept_->stats.deviation.hausdorff());
+        const double h = r.stats.deviation.hausdorff();
+        noCloser = h < closest ? 0 : noCloser + 1;
+        closest = std::min(closest, h);
+        if (better) {
+          kept_ = std::move(r);
+          keptSeconds_ = attempts_.back().seconds;
+        }
+      }
+      if (sinceWithin >= search.patience) break;
+      // Smaller patches stopped bringing the mesh closer: more steps only cost time.
+      if (sinceWithin < 0 && noCloser > search.patience) break;
+    }
+    return Status::ok();
+  }
+
+  const InputSurface& input_;
+  const TriMesh& surface_;
+  const SymmetryDetection& sym_;
+  const PipelineOptions& options_;
+  const std::vector<std::pair<std::string, double>> stages_;
+  std::vector<ToleranceAttempt> attempts_;
+  std::optional<PipelineResult> kept_;
+  double keptSeconds_ = 0.0;
+  Status lastFailure_ = Status::internal("run: the tolerance search made no attempt");
+};
+
+}  // namespace
+
 Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options) {
   if (options.threads < 0) return Status::invalidInput("run: the number of threads must be >= 0");
-  const DeviationSearchOptions& search = options.deviationSearch;
-  if (!(search.maxDeviation >= 0) || !std::isfinite(search.maxDeviation))
-    return Status::invalidInput("run: the largest deviation of the search must be >= 0 and finite");
-  if (!(search.factor > 0 && search.factor < 1))
-    return Status::invalidInput("run: the eps_s factor of the deviation search must be in (0, 1)");
-  if (search.maxAttempts < 1)
-    return Status::invalidInput("run: the deviation search needs at least one attempt");
+  ROTPATCH_RETURN_IF_ERROR(validateSearch(options));
   std::unique_ptr<tbb::global_control> threads;
   if (options.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -452,63 +591,9 @@ Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOpti
   ROTPATCH_RETURN_IF_ERROR(remesh(surface, options.remeshing));
   addStage(stages, "remeshing", sw.lap());
   reportProgress(options.progress, "remeshing", 1.0);
-  if (search.maxDeviation == 0) return runRemeshed(input, surface, sym, options, stages);
-
-  std::optional<PipelineResult> kept;
-  double keptSeconds = 0.0;
-  std::vector<DeviationAttempt> attempts;
-  PipelineOptions o = options;
-  const double fineLength = options.edgeLength > 0
-                                ? options.edgeLength
-                                : defaultEdgeLength(input.mesh, options.targetFaces);
-  const double coarseLength =
-      search.coarseFaces > 0 ? defaultEdgeLength(input.mesh, search.coarseFaces) : 0.0;
-  bool coarse = coarseLength > 1.05 * fineLength;  // the run's own tessellation is finer
-  if (coarse) o.edgeLength = coarseLength;
-  // The coarse steps only choose where the run's own tessellation starts: at the first coarse
-  // step within the tolerance, or at the closest one once two steps in a row came no closer.
-  int bestCoarse = -1, coarseMisses = 0;
-  for (int k = 0; k < search.maxAttempts;) {
-    auto res = runRemeshed(input, surface, sym, o, stages);
-    if (!res) return res.status();
-    const RunStatistics& st = res->stats;
-    attempts.push_back({o.segmentation.epsS, st.np, st.nf, st.r, st.maxDeviation, sw.lap()});
-    const bool within = st.maxDeviation <= search.maxDeviation;
-    if (coarse) {
-      if (bestCoarse < 0 || st.maxDeviation < attempts[bestCoarse].maxDeviation) {
-        bestCoarse = static_cast<int>(attempts.size()) - 1;
-        coarseMisses = 0;
-      } else {
-        ++coarseMisses;
-      }
-      if (within || coarseMisses == 2 || k + 1 == search.maxAttempts) {
-        coarse = false;
-        o.edgeLength = options.edgeLength;
-        o.segmentation.epsS = attempts[bestCoarse].epsS;
-        k = bestCoarse;  // the coarse steps are attempts[0, k]
-        continue;
-      }
-    } else {
-      if (within || !kept || st.maxDeviation < kept->stats.maxDeviation) {
-        kept = std::move(res.value());
-        keptSeconds = attempts.back().seconds;
-      }
-      reportProgress(options.progress, "deviation_search",
-                     within ? 1.0 : static_cast<double>(k + 1) / search.maxAttempts);
-      if (within) break;
-    }
-    o.segmentation.epsS *= search.factor;
-    ++k;
-  }
-  double others = -keptSeconds;  // the attempts not kept
-  for (const DeviationAttempt& a : attempts) others += a.seconds;
-  RunStatistics& st = kept->stats;
-  st.deviationSearch = attempts;
-  st.deviationMet = st.maxDeviation <= search.maxDeviation;
-  addStage(st.stages, "deviation_search", others);
-  st.tSeconds = 0.0;
-  for (const auto& s : st.stages) st.tSeconds += s.second;
-  return std::move(kept.value());
+  if (!(options.tolerance > 0) || !options.toleranceSearch.enabled)
+    return runRemeshed(input, surface, sym, options, stages);
+  return ToleranceSearch(input, surface, sym, options, std::move(stages)).run();
 }
 
 }  // namespace rotpatch::geometry

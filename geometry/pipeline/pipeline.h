@@ -22,26 +22,30 @@
 
 namespace rotpatch::geometry {
 
-/// The deviation search (an addition to the paper): eps_s bounds the mean squared distance of
-/// each segmentation patch (Section 3.3), and the final mesh's largest deviation follows it only
-/// loosely (see docs/design.md, pipeline). With maxDeviation set, runPipeline runs again at
-/// eps_s times `factor`, then times factor^2, ..., until the largest deviation is at most
-/// maxDeviation, and keeps the first result within it (the largest eps_s: fewest patches, as a
-/// rule the largest r); if no attempt is within it, the one with the smallest largest deviation,
-/// with RunStatistics::deviationMet false. Bad values fail with kInvalidInput.
+/// The tolerance search (an addition to the paper): eps_s bounds the mean squared distance of
+/// each segmentation patch (Section 3.3), and the final mesh's distance from the input follows
+/// it only loosely (see docs/design.md, pipeline). So with a tolerance set, runPipeline runs
+/// the method on a ladder of eps_s, from segmentation.epsS times `startFactor` down by `factor`
+/// per step, and keeps, among the results whose Hausdorff distance (both ways, RunStatistics::
+/// deviation) is within the tolerance, the one with the largest r (Table 1: the most
+/// repetition); the ladder stops `patience` steps after the first result within it, when
+/// `patience` + 1 steps in a row came no closer than the closest so far, or after `maxAttempts`
+/// steps. If none is within it, the closest result is kept and
+/// RunStatistics::toleranceMet is false. A step whose segmentation finds no layout is recorded
+/// and skipped. Bad values fail with kInvalidInput.
 ///
 /// When the run's tessellation is finer than about `coarseFaces` faces, the steps are first
-/// taken at that coarser one (the deviation depends on the patches much more than on the
-/// faces), then the run's own tessellation continues from the first coarse step within the
-/// tolerance, or from the closest coarse step once two steps in a row came no closer. Only runs
-/// at the run's own tessellation are kept, so the tolerance is always checked on the result;
-/// the largest eps_s is found as long as the coarse steps are no closer than the fine ones
-/// above it (see docs/design.md, pipeline).
-struct DeviationSearchOptions {
-  double maxDeviation = 0.0;  ///< largest deviation wanted, of the bounding-box diagonal; 0: off
-  double factor = 0.5;        ///< eps_s is multiplied by this between attempts, in (0, 1)
-  int maxAttempts = 10;       ///< steps of eps_s at most (the first at eps_s), at each tessellation
-  int coarseFaces = 3500;     ///< faces of the coarse steps; 0: every step at the run's own
+/// taken at that coarser one (the distance depends on the patches much more than on the
+/// faces), and the run's own tessellation starts from the first coarse step within the
+/// tolerance (or the closest coarse one). Only runs at the run's own tessellation are kept, so
+/// the tolerance is always checked on the result.
+struct ToleranceSearchOptions {
+  bool enabled = true;      ///< false: one run at segmentation.epsS, checked against the tolerance
+  double startFactor = 4.0;  ///< the first eps_s is segmentation.epsS times this, > 0
+  double factor = 0.5;       ///< eps_s is multiplied by this between attempts, in (0, 1)
+  int maxAttempts = 7;       ///< steps of eps_s at most, at each tessellation
+  int patience = 1;          ///< further steps after the first within the tolerance
+  int coarseFaces = 3500;    ///< faces of the coarse steps; 0: every step at the run's own
 };
 
 /// Options of the run (`rotpatch run`).
@@ -101,7 +105,11 @@ struct PipelineOptions {
   /// edges, then a smaller seam kink above 5 degrees, then the larger r (see docs/design.md,
   /// pipeline). 0 gives the paper's uniform v.
   int rowAlignmentRounds = 20;
-  DeviationSearchOptions deviationSearch;  ///< off by default: one run at segmentation.epsS
+  /// The design tolerance: the largest distance wanted between the final mesh and the input,
+  /// both ways (the Hausdorff distance), as a fraction of the input's bounding-box diagonal.
+  /// 0: none (one run at segmentation.epsS, nothing checked); `rotpatch run` defaults to 0.01.
+  double tolerance = 0.0;
+  ToleranceSearchOptions toleranceSearch;  ///< used when tolerance > 0
   /// TBB threads (0: TBB's default). The result does not depend on it.
   int threads = 0;
   /// Progress of each stage (named as in RunStatistics::stages) and cancellation: a cancelled
@@ -152,10 +160,9 @@ Result<PipelineResult> runFromLayout(const InputSurface& input, const PatchLayou
 Status refitLayout(PatchLayout& layout, const PatchFitOptions& options);
 
 /// The whole method from a loaded surface (`rotpatch run`): remeshing, segmentation (with
-/// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout; with
-/// options.deviationSearch, segmentation and the rest again at smaller eps_s until the result
-/// is close enough (stats.deviationSearch lists the attempts). The deviations are measured from
-/// the loaded input.mesh.
+/// symmetry: of the half on one side of the plane, then mirrored), then runFromLayout; with a
+/// tolerance and its search enabled, the ladder of ToleranceSearchOptions (stats.toleranceSearch
+/// lists the attempts). The deviations are measured from the loaded input.mesh.
 Result<PipelineResult> runPipeline(const InputSurface& input, const PipelineOptions& options);
 
 /// Makes the smoothed mesh the target of the next round (Section 4.1, iterative strategy): the

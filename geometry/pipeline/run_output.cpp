@@ -110,7 +110,7 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& as,
   return writeJson(path, root);
 }
 
-Status writeReportJson(const std::string& path, const RunStatistics& s) {
+Status writeReportJson(const std::string& path, const RunStatistics& s, double inputDiagonal) {
   nlohmann::ordered_json j;
   j["n_p"] = s.np;
   j["n_f"] = s.nf;
@@ -132,17 +132,41 @@ Status writeReportJson(const std::string& path, const RunStatistics& s) {
   j["transition_rounds"] = s.transitionRounds;
   j["transition_converged"] = s.transitionConverged;
   j["eps_s"] = s.epsS;
-  if (!s.deviationSearch.empty()) {
+  j["max_dihedral_deg"] = s.maxDihedralDeg;
+  auto summary = [](const DistanceSummary& d, double scale) {
+    return nlohmann::ordered_json{{"rms", d.rms * scale}, {"max", d.max * scale}};
+  };
+  const TwoSidedDeviation& d = s.deviation;
+  nlohmann::ordered_json dev;
+  dev["mesh_to_input"] = summary(d.meshToInput, 1.0);
+  dev["input_to_mesh"] = summary(d.inputToMesh, 1.0);
+  dev["hausdorff"] = d.hausdorff();
+  dev["tolerance"] = s.tolerance > 0 ? nlohmann::ordered_json(s.tolerance) : nlohmann::ordered_json();
+  dev["met"] = s.toleranceMet;
+  const double diag = inputDiagonal;
+  dev["in_input_units"] = {{"diagonal", diag},
+                           {"mesh_to_input", summary(d.meshToInput, diag)},
+                           {"input_to_mesh", summary(d.inputToMesh, diag)},
+                           {"hausdorff", d.hausdorff() * diag},
+                           {"tolerance", s.tolerance > 0 ? nlohmann::ordered_json(s.tolerance * diag)
+                                                         : nlohmann::ordered_json()}};
+  j["deviation"] = dev;
+  if (!s.toleranceSearch.empty()) {
     nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
-    for (const DeviationAttempt& a : s.deviationSearch)
-      attempts.push_back({{"eps_s", a.epsS},
-                          {"n_p", a.np},
-                          {"n_f", a.nf},
-                          {"r", a.r},
-                          {"max_deviation", a.maxDeviation},
-                          {"t_seconds", a.seconds}});
-    j["deviation_search"] = attempts;
-    j["deviation_met"] = s.deviationMet;
+    for (const ToleranceAttempt& a : s.toleranceSearch) {
+      nlohmann::ordered_json t{{"eps_s", a.epsS}, {"coarse", a.coarse}};
+      if (a.failure.empty()) {
+        t["n_p"] = a.np;
+        t["n_f"] = a.nf;
+        t["r"] = a.r;
+        t["hausdorff"] = a.hausdorff;
+      } else {
+        t["failure"] = a.failure;
+      }
+      t["t_seconds"] = a.seconds;
+      attempts.push_back(t);
+    }
+    j["tolerance_search"] = attempts;
   }
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, sec] : s.stages) stages[name] = sec;

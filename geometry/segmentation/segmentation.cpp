@@ -129,8 +129,46 @@ void summariseLayout(const CrossField& field, const InsertionReport& report,
     m << ", " << over << " above eps_s " << o.epsS;
   m << " (" << report.message << "; " << stats.pathsRemoved << " paths removed, "
     << stats.pathsExchanged << " exchanged, " << stats.patchesSubdivided
-    << " patches split into quads, " << stats.sidesRemoved << " sides removed)";
+    << " patches split into quads, " << stats.sidesRemoved << " sides removed";
+  if (stats.pathsRemovedForQuads > 0)
+    m << ", " << stats.pathsRemovedForQuads << " paths removed where a patch could not be split";
+  m << ")";
   layout.message = m.str();
+}
+
+// Removals of paths at most when patches cannot be split into quads (subdivideToQuads).
+constexpr int kMaxDeadEndRemovals = 32;
+
+// Quad subdivision (Section 3.3) that does not dead-end (an addition to the paper): while a patch
+// cannot be split into quads, the most recently inserted field-traced path bordering such a
+// patch is removed with every spoke, so that the patch merges with its neighbour, and all
+// non-quad patches are planned again.
+SubdivisionReport subdivideToQuads(LayoutState& state, const std::vector<char>& singular,
+                                   const QuadSubdivisionOptions& options, SegmentStats& stats) {
+  SubdivisionReport report = subdivideNonQuadPatches(state, singular, options);
+  for (int round = 0; round < kMaxDeadEndRemovals; ++round) {
+    const LayoutTopology& topo = state.topology();
+    std::vector<char> nonQuad(topo.patches.size(), 0);
+    bool any = false;
+    for (size_t p = 0; p < topo.patches.size(); ++p) any |= (nonQuad[p] = !topo.patches[p].isQuad);
+    if (!any) break;
+    int victim = -1;
+    for (int id : state.activePaths()) {
+      if (state.paths()[id].kind == LayoutPath::Kind::kSpoke || id <= victim) continue;
+      for (int p : state.patchesAlong(state.pathEdges(id)))
+        if (nonQuad[p]) {
+          victim = id;
+          break;
+        }
+    }
+    if (victim < 0) break;
+    for (int id : state.activePaths())
+      if (state.paths()[id].kind == LayoutPath::Kind::kSpoke) state.removePath(id);
+    state.removePath(victim);
+    ++stats.pathsRemovedForQuads;
+    report = subdivideNonQuadPatches(state, singular, options);
+  }
+  return report;
 }
 
 }  // namespace
@@ -193,7 +231,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
 
   // Quad subdivision, then removal of patch sides.
   t = Clock::now();
-  SubdivisionReport sub = subdivideNonQuadPatches(state, singular, o.subdivision);
+  SubdivisionReport sub = subdivideToQuads(state, singular, o.subdivision, stats);
   stats.patchesSubdivided = sub.split;
   stats.timeSubdivision = since(t);
   ROTPATCH_RETURN_IF_ERROR(step(0.9));

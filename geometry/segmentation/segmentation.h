@@ -21,10 +21,17 @@
 
 namespace rotpatch::geometry {
 
+/// The paper's default epsilon_s (Section 4), as a bound on the Eq. 7 sum of delta_b.
+inline constexpr double kPaperEpsS = 0.0025;
+
 /// Options of segment(); one struct per stage. epsS, seed and threads are copied into the
 /// stages that use them.
 struct SegmentOptions {
-  double epsS = 0.0025;  ///< epsilon_s, a bound on delta_b (paper Section 4 default)
+  /// epsilon_s, a bound on delta_b (the mean squared distance over the samples): the paper's
+  /// default 0.0025 read as a bound on the Eq. 7 sum over its (n_u + 1)(n_v + 1) = 36 samples,
+  /// that is 0.0025 / 36 on the mean; at ~3,500 faces this gives Table 1's patch counts and
+  /// sizes (see docs/design.md, segmentation).
+  double epsS = kPaperEpsS / 36.0;
   unsigned seed = 1;     ///< face sample and interior path sources
   int threads = 0;       ///< TBB threads (0: TBB's default); the result does not depend on it
   FaceDirectionOptions directions;     ///< Section 3.2 (direction vector, weight)
@@ -53,6 +60,8 @@ struct SegmentStats {
   int pathsExchanged = 0;     ///< pairs of paths replaced by one (exchangeBracketingPaths)
   int loops = 0;              ///< loops among the paths kept after the simplification
   int patchesSubdivided = 0;  ///< non-quad patches split into quads
+  /// Paths removed because a patch next to them could not be split into quads (subdivideToQuads)
+  int pathsRemovedForQuads = 0;
   int sidesRemoved = 0;       ///< patch sides removed
   int sidesSmoothed = 0, sidesKept = 0;  ///< embedding
   int fits = 0;                          ///< delta_b evaluations
@@ -64,8 +73,8 @@ struct SegmentStats {
 /// the smoothed paths. `converged` tells whether every patch is within epsS; `message` says how
 /// the construction ended (and how far it got). Fails with kInvalidInput for an empty mesh or a
 /// non-positive epsS, and with kInfeasible when no quad layout is found (a patch around a hole
-/// that no field-aligned path reaches, or a patch that cannot be split into quads): the message
-/// names the problem.
+/// that no field-aligned path reaches, or a patch that cannot be split into quads even after the
+/// paths around it were removed one by one): the message names the problem.
 Result<PatchLayout> segment(const TriMesh& normalisedMesh, const SegmentOptions& options = {},
                             SegmentStats* stats = nullptr);
 

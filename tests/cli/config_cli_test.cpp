@@ -24,7 +24,11 @@ TEST(CliConfig, PrintShowsEveryOptionWithItsPaperSectionAndReadsBackAsTheDefault
   ASSERT_EQ(defaults.exitCode, 0) << defaults.err;
   const auto j = nlohmann::json::parse(defaults.out);
   // The paper's defaults (Section 4) with their sections.
-  for (const char* line : {"eps_s = 0.0025", "wc = 10.0", "wg = 1.0", "wn = 0.1", "wt = 0.01",
+  // epsilon_s: the paper's 0.0025 as a bound on the Eq. 7 sum over 36 samples (docs/design.md).
+  EXPECT_EQ(j["segmentation"]["eps_s"].get<double>(), 0.0025 / 36);
+  EXPECT_EQ(j["options"]["tolerance"], "1%");
+  EXPECT_EQ(j["options"]["tolerance_search"], true);
+  for (const char* line : {"wc = 10.0", "wg = 1.0", "wn = 0.1", "wt = 0.01",
                            "delta_s = 0.05", "nu = 5", "ns = 5", "profile_control_points = 8",
                            "axis_penalty = 1000.0"}) {
     SCOPED_TRACE(line);

@@ -68,6 +68,10 @@ TEST(CliFit, ExactPatchInInputUnits) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_LT(j["delta_g"].get<double>(), 1e-6);
   EXPECT_LT(j["delta_b"].get<double>(), 1e-7);
+  // Which normalisation: the mean over the 36 samples, the Eq. 7 sum beside it.
+  EXPECT_EQ(j["delta_b_normalisation"], "mean");
+  EXPECT_EQ(j["delta_b_samples"], 36);
+  EXPECT_DOUBLE_EQ(j["delta_b_sum"].get<double>(), 36 * j["delta_b"].get<double>());
   EXPECT_GT(j["uniqueness"].get<double>(), 10.0);
   // Axis of delta_g: unit direction along the true axis, point on it (input units).
   const Vec3 dir0 = vec(j["axis"]["direction"]);
@@ -121,6 +125,7 @@ TEST(CliFit, GivenCornersAreInputIndices) {
   EXPECT_EQ(t.exitCode, 0);
   EXPECT_NE(t.out.find("delta_g = "), std::string::npos);
   EXPECT_NE(t.out.find("delta_b = "), std::string::npos);
+  EXPECT_NE(t.out.find("mean squared distance over the 36 samples"), std::string::npos) << t.out;
 }
 
 TEST(CliFit, BadCornersAreExitCode2WithOneLine) {

@@ -87,8 +87,28 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
                                          "t_seconds", "rms_deviation", "max_deviation",
                                          "max_kink_deg", "largest_gap", "fold_term_used", "rows_aligned",
                                          "folded_patches", "folded_edges", "transition_rounds",
-                                         "transition_converged", "eps_s", "stages"}));
-  EXPECT_EQ(rep["eps_s"].get<double>(), 0.0025);
+                                         "transition_converged", "eps_s", "max_dihedral_deg",
+                                         "deviation", "tolerance_search", "stages"}));
+  // The default run: the tolerance search at 1% of the diagonal both ways; the result kept is
+  // one of its attempts, within the tolerance.
+  const nlohmann::json& dev = rep["deviation"];
+  EXPECT_EQ(dev["tolerance"].get<double>(), 0.01);
+  EXPECT_TRUE(dev["met"].get<bool>());
+  EXPECT_LE(dev["hausdorff"].get<double>(), 0.01);
+  EXPECT_EQ(dev["hausdorff"].get<double>(), std::max(dev["mesh_to_input"]["max"].get<double>(),
+                                                     dev["input_to_mesh"]["max"].get<double>()));
+  EXPECT_EQ(dev["mesh_to_input"]["max"], rep["max_deviation"]);  // the old key, one way
+  EXPECT_EQ(dev["mesh_to_input"]["rms"], rep["rms_deviation"]);
+  const nlohmann::json& units = dev["in_input_units"];
+  EXPECT_NEAR(units["hausdorff"].get<double>(),
+              dev["hausdorff"].get<double>() * units["diagonal"].get<double>(), 1e-12);
+  EXPECT_NEAR(units["tolerance"].get<double>(), 0.01 * units["diagonal"].get<double>(), 1e-12);
+  bool keptIsAnAttempt = false;
+  for (const auto& a : rep["tolerance_search"])
+    keptIsAnAttempt |= a["eps_s"] == rep["eps_s"] && a.value("hausdorff", -1.0) == dev["hausdorff"];
+  EXPECT_TRUE(keptIsAnAttempt);
+  EXPECT_NE(r.err.find("tolerance 1% of the diagonal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(") met: Hausdorff"), std::string::npos) << r.err;
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_TRUE(rep["transition_converged"].is_boolean());
   EXPECT_GE(rep["transition_rounds"].get<int>(), 0);
@@ -120,11 +140,7 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_EQ(testing::expectSeamless(q, 1e-6 * diag), 1);
   EXPECT_EQ(testing::expectRowsCongruent(q, "row_", 1e-9), static_cast<int>(rows.size()));
   EXPECT_LE(transition, 0.02 * nf);
-  // The default epsilon_s is loose (a mean squared distance): the canopy may become one patch,
-  // a few percent of the diagonal away; the deviations are consistent and bounded.
-  EXPECT_GE(rep["rms_deviation"].get<double>(), 0.0);
   EXPECT_LE(rep["rms_deviation"].get<double>(), rep["max_deviation"].get<double>());
-  EXPECT_LT(rep["max_deviation"].get<double>(), 0.05);
   // patches.json reproduces the fixed faces' corners (docs/formats.md): face (i, j) of patch id
   // has corner P(i / n_u, v_rows[j]), v_rows increasing from 0 to 1.
   nlohmann::json pj = readJson(dir.file("out/patches.json"));
@@ -310,30 +326,31 @@ TEST(RunCommand, TargetFacesSetsTheFaceCount) {
   }
 }
 
-// --max-deviation: the attempts in report.json, eps_s halved from the default until the
-// largest deviation is within the target, the last attempt kept; a target no attempt reaches
-// leaves the closest result written and exits with 1.
-TEST(RunCommand, MaxDeviationSearchesEpsSAndReportsTheAttempts) {
+// --tolerance: the attempts in report.json, a ladder of eps_s from 4 times the default; the
+// result kept has the largest r among the attempts within the tolerance; the HTML report lists
+// them and marks the one kept; a tolerance no attempt reaches leaves the closest result written,
+// says so in one line and exits with 1.
+TEST(RunCommand, ToleranceSearchKeepsTheLargestRWithinTheTolerance) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "saddle", 3000);
-  CommandResult r = run(mesh, dir.file("out"), "--max-deviation 0.02");
+  CommandResult r = run(mesh, dir.file("out"), "--tolerance 2% --target-faces 1500");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const nlohmann::json rep = readJson(dir.file("out/report.json"));
-  const auto& a = rep.at("deviation_search");
-  ASSERT_GE(a.size(), 2u);
+  const auto& a = rep.at("tolerance_search");
+  ASSERT_GE(a.size(), 1u);
+  double bestR = -1;
   for (size_t k = 0; k < a.size(); ++k) {
-    EXPECT_NEAR(a[k].at("eps_s").get<double>(), 0.0025 * std::pow(0.5, k), 1e-15);
-    if (k + 1 < a.size()) EXPECT_GT(a[k].at("max_deviation").get<double>(), 0.02);
+    EXPECT_NEAR(a[k].at("eps_s").get<double>(), 4 * 0.0025 / 36 * std::pow(0.5, k), 1e-15);
+    if (a[k].contains("hausdorff") && a[k].at("hausdorff").get<double>() <= 0.02)
+      bestR = std::max(bestR, a[k].at("r").get<double>());
   }
-  EXPECT_LE(a.back().at("max_deviation").get<double>(), 0.02);
-  EXPECT_TRUE(rep.at("deviation_met").get<bool>());
-  EXPECT_EQ(rep.at("eps_s"), a.back().at("eps_s"));
-  EXPECT_EQ(rep.at("max_deviation"), a.back().at("max_deviation"));
-  EXPECT_EQ(rep.at("n_p"), a.back().at("n_p"));
+  EXPECT_TRUE(rep.at("deviation").at("met").get<bool>());
+  EXPECT_EQ(rep.at("deviation").at("tolerance").get<double>(), 0.02);
+  EXPECT_EQ(rep.at("r").get<double>(), bestR);
   // The HTML report lists the attempts and marks the one kept.
   ASSERT_EQ(testing::runCommand(testing::cliPath() + " report '" + dir.file("out") + "'").exitCode, 0);
   const std::string html = testing::readText(dir.file("out/report.html"));
-  const size_t table = html.find("Deviation search");
+  const size_t table = html.find("Tolerance search");
   ASSERT_NE(table, std::string::npos);
   const std::string rows = html.substr(table, html.find("</table>", table) - table);
   size_t count = 0;
@@ -341,16 +358,42 @@ TEST(RunCommand, MaxDeviationSearchesEpsSAndReportsTheAttempts) {
   EXPECT_EQ(count, a.size());
   ASSERT_NE(rows.find(">kept<"), std::string::npos);
   EXPECT_EQ(rows.rfind(">kept<"), rows.find(">kept<"));
-  EXPECT_GT(rows.find(">kept<"), rows.rfind("<tr><td>"));
 
-  testing::writeText(dir.file("once.toml"), "[options]\ndeviation_attempts = 1\n");
-  r = run(mesh, dir.file("missed"), "--max-deviation 1e-6 --config '" + dir.file("once.toml") + "'");
+  testing::writeText(dir.file("once.toml"), "[options]\ntolerance_attempts = 1\n");
+  r = run(mesh, dir.file("missed"),
+          "--tolerance 0.0001% --target-faces 1500 --config '" + dir.file("once.toml") + "'");
   EXPECT_EQ(r.exitCode, 1) << r.err;
-  EXPECT_NE(r.err.find("deviation search"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("NOT met"), std::string::npos) << r.err;
   const nlohmann::json missed = readJson(dir.file("missed/report.json"));
-  EXPECT_FALSE(missed.at("deviation_met").get<bool>());
-  EXPECT_EQ(missed.at("deviation_search").size(), 1u);
+  EXPECT_FALSE(missed.at("deviation").at("met").get<bool>());
+  EXPECT_EQ(missed.at("tolerance_search").size(), 1u);
   EXPECT_TRUE(std::filesystem::exists(dir.file("missed/quadmesh.obj")));
+}
+
+// An explicit --eps-s runs once at that value; a tolerance with a unit is a length (20mm with
+// --units m is 0.02 input units); --max-deviation is the retired alias of --tolerance as a
+// fraction.
+TEST(RunCommand, EpsSRunsOnceAndTheToleranceTakesLengths) {
+  TempDir dir;
+  const std::string mesh = exampleMesh(dir, "canopy", 3000);
+  CommandResult r = run(mesh, dir.file("out"), "--eps-s 2e-5 --tolerance 20cm --units m --target-faces 1500");
+  EXPECT_LE(r.exitCode, 1) << r.err;
+  nlohmann::json rep = readJson(dir.file("out/report.json"));
+  EXPECT_FALSE(rep.contains("tolerance_search"));
+  EXPECT_EQ(rep.at("eps_s").get<double>(), 2e-5);
+  const nlohmann::json& units = rep.at("deviation").at("in_input_units");
+  EXPECT_NEAR(units.at("tolerance").get<double>(), 0.2, 1e-12);
+  EXPECT_EQ(r.exitCode == 0, rep.at("deviation").at("met").get<bool>());
+  EXPECT_EQ(rep.at("deviation").at("met").get<bool>(),
+            units.at("hausdorff").get<double>() <= 0.2);
+
+  r = run(mesh, dir.file("alias"), "--eps-s 2e-5 --max-deviation 0.3 --target-faces 1500");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  rep = readJson(dir.file("alias/report.json"));
+  EXPECT_NEAR(rep.at("deviation").at("tolerance").get<double>(), 0.3, 1e-12);
+  EXPECT_TRUE(rep.at("deviation").at("met").get<bool>());
+  const nlohmann::json config = readJson(dir.file("alias/config.json"));
+  EXPECT_EQ(config.at("options").at("tolerance"), "30%");
 }
 
 TEST(RunCommand, BadInputWritesNothing) {
@@ -363,7 +406,10 @@ TEST(RunCommand, BadInputWritesNothing) {
        {Case{dir.file("missing.obj"), ""}, Case{mesh, "--eps-s -1"}, Case{mesh, "--delta-s 0"},
         Case{mesh, "--edge-length -2"}, Case{mesh, "--symmetry w"}, Case{mesh, "--wc -1"},
         Case{mesh, "--iterate -1"}, Case{mesh, "--max-deviation -0.01"},
-        Case{mesh, "--max-deviation 2"}, Case{mesh, "--target-faces 0"},
+        Case{mesh, "--max-deviation 2"}, Case{mesh, "--tolerance abc"},
+        Case{mesh, "--tolerance -1%"}, Case{mesh, "--tolerance 100%"},
+        Case{mesh, "--tolerance 5parsec"}, Case{mesh, "--tolerance 1e9"},
+        Case{mesh, "--tolerance 1% --max-deviation 0.01"}, Case{mesh, "--target-faces 0"},
         Case{mesh, "--target-faces 2.5"}}) {
     SCOPED_TRACE(c.mesh + " " + c.flags);
     CommandResult r = run(c.mesh, dir.file("out"), c.flags);

@@ -283,6 +283,45 @@ TEST(Segmentation, ImpossibleThresholdEndsWithAClearMessage) {
   }
 }
 
+// No dead ends (issue 18): a minimal-surface saddle with a wavy boundary (Enneper's surface) and
+// every mesh of ../shared (when present), remeshed as the pipeline does, give a quad layout at
+// each eps_s of the tolerance search's ladder around the default; where a patch cannot be split
+// into quads the paths around it are removed (SegmentStats::pathsRemovedForQuads) rather than
+// the segmentation failing.
+TEST(Segmentation, MinimalSurfacesAndSharedMeshesGiveALayoutAtEveryEps) {
+  std::vector<std::pair<std::string, TriMesh>> inputs;
+  {
+    examples::GridOptions g;
+    g.nu = g.nv = 50;
+    g.seed = 5;
+    auto m = examples::randomRigidMotion(3);
+    SegFixture fx = testing::makeFixture(
+        [&](double u, double v) { return m.apply(examples::enneperSaddle()(u, v)); }, g);
+    inputs.emplace_back("enneper", std::move(fx.mesh));
+  }
+  const std::string shared = testing::sharedDir();
+  if (!shared.empty())
+    for (const char* name : {"compas__hypar.obj", "dos__M2_eq_quad2.obj", "dos__pillow_1.obj",
+                             "dos__quad_dome.obj", "dos__tri_dome.obj"}) {
+      auto input = loadInputSurface(shared + "/data/meshes/" + name);
+      ASSERT_TRUE(input.isOk()) << input.status().message();
+      inputs.emplace_back(name, input->mesh);
+    }
+  const double defaultEps = SegmentOptions{}.epsS;
+  for (auto& [name, mesh] : inputs) {
+    ASSERT_TRUE(remesh(mesh).isOk()) << name;
+    for (double eps : {2 * defaultEps, defaultEps / 2, defaultEps / 8}) {
+      SCOPED_TRACE(name + " at eps_s " + std::to_string(eps));
+      SegmentStats stats;
+      auto layout = segment(mesh, testOptions(eps), &stats);
+      ASSERT_TRUE(layout.isOk()) << layout.status().message();
+      expectValidLayout(*layout);
+      if (stats.pathsRemovedForQuads > 0)
+        EXPECT_NE(layout->message.find("could not be split"), std::string::npos) << layout->message;
+    }
+  }
+}
+
 TEST(Segmentation, RejectsBadOptions) {
   SegFixture fx = testing::makeRevolutionFixture(examples::cylinderSurface(), 6, 6, 1);
   auto r = segment(fx.mesh, testOptions(0.0));
