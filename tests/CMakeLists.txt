@@ -103,3 +103,12 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 # The demo's quad mesh, parts and assembly, byte for byte (tests/golden/check_demo.sh).
 add_test(NAME Golden.DemoOutputsAreByteIdentical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_demo.sh $<TARGET_FILE:rotpatch>)
+
+# Includes flow one way through the stages and modules; the developer guide's module map lists
+# every geometry header once, under its stage (tests/architecture/).
+add_test(NAME Architecture.IncludesFlowOneWay
+  COMMAND ${ROTPATCH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layering.py
+    ${PROJECT_SOURCE_DIR})
+add_test(NAME Architecture.ModuleMapListsEveryHeader
+  COMMAND ${ROTPATCH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_map.py
+    ${PROJECT_SOURCE_DIR})
