@@ -9,6 +9,11 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Backtracking steps (halvings) of the BFGS line search at most, and its Armijo
+// sufficient-decrease constant (the usual c1).
+constexpr int kLineSearchSteps = 30;
+constexpr double kArmijoC1 = 1e-4;
+
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
@@ -120,10 +125,10 @@ Vec6 minimizePenalty(const AxisSystem& sys, const Vec6& X0, const AxisFitOptions
     double step = 1.0, fNew = f;
     Vec6 XNew = X;
     bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls) {
+    for (int ls = 0; ls < kLineSearchSteps; ++ls) {
       XNew = X + step * p;
       fNew = penaltyObjective(sys, w, XNew, &gNew, nullptr);
-      if (fNew <= f + 1e-4 * step * slope) {
+      if (fNew <= f + kArmijoC1 * step * slope) {
         accepted = true;
         break;
       }

@@ -18,6 +18,26 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// An arc side counts as straight when its RMS spread off its line is below this share of its
+// chord, or when its fitted circle's radius is above kStraightRadius chords.
+constexpr double kStraightSpread = 1e-6;
+constexpr double kStraightRadius = 1e5;
+// Points of the averaged profile that starts a fit, and the closest-point corrections of their
+// parameters (after the first, arc-length, guess).
+constexpr int kStartProfilePoints = 16;
+constexpr int kStartProfileCorrections = 3;
+// Smoothing of that start profile's B-spline fit, relative to the region's size squared: a
+// guard against an ill-posed fit, not a smoothing.
+constexpr double kStartProfileSmoothing = 1e-10;
+// Ceres tolerances of each delta_b solve: tight, so that PatchFitOptions::solverIterations (or
+// convergence) ends a solve, not a tolerance.
+constexpr double kSolverFunctionTolerance = 1e-12;
+constexpr double kSolverGradientTolerance = 1e-16;
+constexpr double kSolverParameterTolerance = 1e-12;
+// The outer loop also ends once no sample's target moves by more than this share of the
+// region's size (the targets have settled), besides PatchFitOptions::tolerance on delta_b.
+constexpr double kSettledMove = 1e-9;
+
 // ---------------------------------------------------------------------------------------------
 // The parametrisation (see patch_fit.h): the profile p(v) is the u = 0 curve, a uniform cubic
 // B-spline of m control points Q (absolute coordinates). The arc is the rigid motion
@@ -223,7 +243,7 @@ Circle fitCircle(const std::vector<Vec3>& pts) {
   const double extent = (pts.back() - pts.front()).norm() + 1e-300;
   c.ok = true;
   c.normal = es.eigenvectors().col(0);
-  if (n < 3 || std::sqrt(std::max(es.eigenvalues()[1], 0.0) / n) < 1e-6 * extent) {
+  if (n < 3 || std::sqrt(std::max(es.eigenvalues()[1], 0.0) / n) < kStraightSpread * extent) {
     c.straight = true;
     return c;
   }
@@ -239,7 +259,7 @@ Circle fitCircle(const std::vector<Vec3>& pts) {
   const Vec3 def = A.ldlt().solve(b);
   const double cx = -def[0] / 2, cy = -def[1] / 2;
   const double r2 = cx * cx + cy * cy - def[2];
-  if (!(r2 > 0) || !std::isfinite(r2) || std::sqrt(r2) > 1e5 * extent) {
+  if (!(r2 > 0) || !std::isfinite(r2) || std::sqrt(r2) > kStraightRadius * extent) {
     c.straight = true;
     return c;
   }
@@ -436,7 +456,7 @@ class PatchFitter {
   // The profile for an arc: the u = 0 side and the u = 1 side moved back along the arc,
   // averaged, fitted by m control points.
   MatX3 profileFor(const OrientedSides& os, const ArcState& st, int m) const {
-    const int K = 16;
+    const int K = kStartProfilePoints;
     MatX3 pts(K, 3);
     Eigen::VectorXd t(K);
     for (int j = 0; j < K; ++j) {
@@ -448,10 +468,10 @@ class PatchFitter {
     }
     // Parameters by arc length first, then corrected to the closest points (the ends stay at
     // 0 and 1: they are the corners).
-    CubicBSpline curve = fitBSpline(pts, t, m, 1e-10 * size_ * size_);
-    for (int it = 0; it < 3; ++it) {
+    CubicBSpline curve = fitBSpline(pts, t, m, kStartProfileSmoothing * size_ * size_);
+    for (int it = 0; it < kStartProfileCorrections; ++it) {
       for (int j = 1; j + 1 < K; ++j) t[j] = curve.closestParameter(pts.row(j).transpose(), t[j]);
-      curve = fitBSpline(pts, t, m, 1e-10 * size_ * size_);
+      curve = fitBSpline(pts, t, m, kStartProfileSmoothing * size_ * size_);
     }
     return curve.controlPoints();
   }
@@ -524,9 +544,9 @@ class PatchFitter {
     so.minimizer_progress_to_stdout = false;
     so.logging_type = ceres::SILENT;
     so.max_num_iterations = options_.solverIterations;
-    so.function_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-16;
-    so.parameter_tolerance = 1e-12;
+    so.function_tolerance = kSolverFunctionTolerance;
+    so.gradient_tolerance = kSolverGradientTolerance;
+    so.parameter_tolerance = kSolverParameterTolerance;
     so.num_threads = 1;
 
     MatX3 Qcur(M, 3);
@@ -559,7 +579,7 @@ class PatchFitter {
       const double prev = delta;
       delta = meanSquared(pos, tgt);
       if (outer >= options_.minOuterIterations &&
-          (moved <= 1e-9 * size_ ||
+          (moved <= kSettledMove * size_ ||
            std::abs(prev - delta) <= options_.tolerance * delta + 1e-30 * size_ * size_))
         break;
     }

@@ -14,6 +14,13 @@ namespace rotpatch::geometry {
 namespace {
 
 constexpr int kMaxControlPoints = 32;
+// Newton iterations of closestFoot at most (from a warm start it takes two or three).
+constexpr int kFootNewtonIterations = 12;
+// closestFoot takes a Gauss-Newton step where the curvature term leaves less than this share of
+// the Gauss-Newton term (away from a minimum).
+constexpr double kGaussNewtonSwitch = 0.1;
+// Halvings of a closestFoot step at most that try to keep it a descent.
+constexpr int kFootHalvings = 8;
 using Ctrl2 = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMaxControlPoints, 2>;
 using System = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * kMaxControlPoints,
                              2 * kMaxControlPoints>;
@@ -69,20 +76,20 @@ inline void evalFoot(const Ctrl2& c, double t, Foot& f) {
 inline void closestFoot(const Ctrl2& c, const Vec2& x, Foot& f) {
   evalFoot(c, f.t, f);
   Foot g;
-  for (int it = 0; it < 12; ++it) {
+  for (int it = 0; it < kFootNewtonIterations; ++it) {
     const Vec2 r = f.P - x;
     const double fp = r.dot(f.d1);
     const double s2 = f.d1.squaredNorm();
     double df = s2 + r.dot(f.d2);
     // Away from a minimum (df small or negative) take a Gauss-Newton step instead.
-    if (df <= 0.1 * s2) df = s2;
+    if (df <= kGaussNewtonSwitch * s2) df = s2;
     if (df <= 1e-300) break;
     double tn = std::clamp(f.t - fp / df, 0.0, 1.0);
     if (std::abs(tn - f.t) < 1e-10) break;
     const double dist0 = r.squaredNorm();
     evalFoot(c, tn, g);
     // Keep the step a descent of the squared distance.
-    for (int h = 0; h < 8 && (g.P - x).squaredNorm() > dist0; ++h)
+    for (int h = 0; h < kFootHalvings && (g.P - x).squaredNorm() > dist0; ++h)
       evalFoot(c, 0.5 * (f.t + g.t), g);
     if ((g.P - x).squaredNorm() > dist0) break;
     const bool done = std::abs(g.t - f.t) < 1e-9;

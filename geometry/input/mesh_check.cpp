@@ -13,6 +13,10 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Cell size of the spatial hash that finds duplicate vertices, in merge tolerances: a vertex's
+// duplicates lie in its cell or the 26 around it.
+constexpr double kDuplicateCellFactor = 4;
+
 uint64_t edgeKey(int a, int b) {
   if (a > b) std::swap(a, b);
   return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
@@ -69,7 +73,7 @@ namespace {
 void mergeDuplicateVertices(PolygonSoup& soup, const Eigen::AlignedBox3d& box, double diag,
                             const SurfaceCheckOptions& options, SurfaceReport& rep) {
   const double tol = options.duplicateTolerance * diag;
-  const double cell = std::max(tol * 4, 1e-300);
+  const double cell = std::max(tol * kDuplicateCellFactor, 1e-300);
   std::unordered_map<uint64_t, std::vector<int>> grid;
   auto cellKey = [&](long x, long y, long z) {
     return (static_cast<uint64_t>(x & 0x1fffff) << 42) |

@@ -19,6 +19,13 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+// Relative residual up to which the direct L^3 solve is accepted before the least-squares
+// fallback.
+constexpr double kSolveResidualTolerance = 1e-9;
+// Regularisation of the least-squares fallback, relative to the largest diagonal of A^T A:
+// enough to make it solvable, too little to move a well-posed solution.
+constexpr double kFallbackRegularisation = 1e-10;
+
 // The rows of L^3 X = 0 of the free vertices, split into free columns (A, over the free vertices
 // in order) and the fixed columns' contribution (b).
 struct FreeSystem {
@@ -122,7 +129,7 @@ Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) 
       sol = lu.solve(b);
       if (lu.info() == Eigen::Success && sol.allFinite()) {
         double res = (A * sol - b).norm();
-        ok = res <= 1e-9 * (1.0 + b.norm());
+        ok = res <= kSolveResidualTolerance * (1.0 + b.norm());
       }
     }
   }
@@ -133,7 +140,7 @@ Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) 
     for (int v = 0; v < n; ++v)
       if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
     SpMat AtA = A.transpose() * A;
-    const double mu = 1e-10 * std::max(largestDiagonal(AtA), 1e-300);
+    const double mu = kFallbackRegularisation * std::max(largestDiagonal(AtA), 1e-300);
     SpMat I(nf, nf);
     I.setIdentity();
     SpMat M = AtA + mu * I;

@@ -12,6 +12,21 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Greedy +-1 steps of the integer side counts at most (each step improves the infeasibility or
+// the cost, so the search stops long before on real layouts).
+constexpr int kMaxCountRepairSteps = 200;
+// Golden-section steps and bracket width of closestRowParameter: to rounding.
+constexpr int kRowGoldenSteps = 80;
+constexpr double kRowGoldenWidth = 1e-15;
+// alignRows moves each row this share of the way to its counterparts (halfway: both sides of a
+// seam move).
+constexpr double kRowPullShare = 0.5;
+// alignRows keeps every row spacing within this factor of the uniform one.
+constexpr double kMaxRowSpacingFactor = 2.0;
+// The smallest share of a patch's wanted row displacement that alignRows tries (halving from
+// 1) before it leaves the patch's rows as they are in that round.
+constexpr double kMinRowShiftScale = 1e-3;
+
 double pieceLength(const RotationalPatch& patch, int side, double t0, double t1, int samples) {
   double len = 0.0;
   Vec3 prev = sidePoint(patch, side, t0);
@@ -85,7 +100,7 @@ Result<std::vector<int>> solveCounts(const Eigen::MatrixXd& C, const Eigen::Vect
   double bad = infeasibility(xs);
   double c = cost(xs);
   // Greedy repair and improvement: single +-1 steps of free counts.
-  for (int it = 0; it < 200; ++it) {
+  for (int it = 0; it < kMaxCountRepairSteps; ++it) {
     int bestF = -1, bestD = 0;
     double bestBad = bad, bestCost = c;
     for (int f = 0; f < nf; ++f)
@@ -259,7 +274,7 @@ namespace {
 double closestRowParameter(const RotationalPatch& patch, double u, const Vec3& x, double lo,
                            double hi) {
   return goldenSectionMinimum([&](double v) { return (patch.point(u, v) - x).squaredNorm(); }, lo,
-                              hi, 80, 1e-15);
+                              hi, kRowGoldenSteps, kRowGoldenWidth);
 }
 
 }  // namespace
@@ -320,7 +335,7 @@ bool alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<Pa
       std::vector<int> known{0};
       for (int j = 1; j < g.nv; ++j)
         if (pinned[p][j] || wishes[p][j] > 0) {
-          d[j] = pinned[p][j] ? 0.0 : 0.5 * want[p][j] / wishes[p][j];
+          d[j] = pinned[p][j] ? 0.0 : kRowPullShare * want[p][j] / wishes[p][j];
           known.push_back(j);
         }
       known.push_back(g.nv);
@@ -329,9 +344,8 @@ bool alignRows(const PatchAssembly& as, const SideCounts& counts, std::vector<Pa
           const double f = static_cast<double>(j - known[a]) / (known[a + 1] - known[a]);
           d[j] = (1 - f) * d[known[a]] + f * d[known[a + 1]];
         }
-      // Keep every row spacing within a factor of 2 of the uniform one.
-      const double minGap = 0.5 / g.nv, maxGap = 2.0 / g.nv;
-      for (double scale = 1.0; scale > 1e-3; scale *= 0.5) {
+      const double minGap = 1 / kMaxRowSpacingFactor / g.nv, maxGap = kMaxRowSpacingFactor / g.nv;
+      for (double scale = 1.0; scale > kMinRowShiftScale; scale *= 0.5) {
         std::vector<double> v(g.v);
         for (int j = 1; j < g.nv; ++j) v[j] += scale * d[j];
         bool ok = true;

@@ -11,6 +11,11 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// closestParameter without a warm start scans this many samples per segment, then refines the
+// best by at most kClosestNewtonIterations safeguarded Newton steps.
+constexpr int kClosestScanSamplesPerSegment = 8;
+constexpr int kClosestNewtonIterations = 8;
+
 // Exact integrals over one unit segment of products of basis derivatives (tau in [0, 1]).
 const double kGram1[4][4] = {{1.0 / 20, 7.0 / 120, -1.0 / 10, -1.0 / 120},
                              {7.0 / 120, 17.0 / 60, -29.0 / 120, -1.0 / 10},
@@ -77,7 +82,7 @@ double CubicBSpline::closestParameter(const Vec3& x, double tStart) const {
   const int n = numSegments();
   double t = tStart;
   if (t < 0) {
-    const int samples = 8 * n;
+    const int samples = kClosestScanSamplesPerSegment * n;
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= samples; ++i) {
       double ti = static_cast<double>(i) / samples;
@@ -89,7 +94,7 @@ double CubicBSpline::closestParameter(const Vec3& x, double tStart) const {
     }
   }
   // Newton on f(t) = (P(t) - x) . P'(t), safeguarded to [0, 1].
-  for (int it = 0; it < 8; ++it) {
+  for (int it = 0; it < kClosestNewtonIterations; ++it) {
     Vec3 p = eval(t), d = d1(t), dd = d2(t);
     Vec3 r = p - x;
     double f = r.dot(d);

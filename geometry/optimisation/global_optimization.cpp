@@ -18,6 +18,20 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// sqrt of the weight of the pull that holds each axis point in place along its axis (the gauge
+// freedom): weak enough not to move anything else.
+constexpr double kAxisGaugeSqrtWeight = 1e-3;
+// Ceres tolerances of each solve: tight, so that maxSolverIterations (or convergence) ends a
+// solve, not a tolerance (the closest points are updated after every solve anyway).
+constexpr double kSolverFunctionTolerance = 1e-12;
+constexpr double kSolverGradientTolerance = 1e-14;
+constexpr double kSolverParameterTolerance = 1e-12;
+// The shift that makes the positive semi-definite smoothness matrix S Cholesky-factorable.
+constexpr double kSmoothnessShift = 1e-14;
+// A closest point counts as inside its face (projector along the face normal) unless the
+// direction to it leaves the normal by more than this sine; then it is on an edge or a vertex.
+constexpr double kOffNormalSine = 1e-6;
+
 struct Plane {
   double p[3] = {0, 0, 0};
   double n[3] = {1, 0, 0};
@@ -405,7 +419,7 @@ std::vector<std::vector<PatchSampleTarget>> closenessTargets(const PatchAssembly
           // face, else the direction to it (an edge or a vertex).
           Vec3 d = x - st.target;
           Vec3 n = faceNormal.norm() > 0 ? Vec3(faceNormal.normalized()) : Vec3::Zero();
-          if (d.norm() > 1e-12 && n.norm() > 0 && d.normalized().cross(n).norm() > 1e-6)
+          if (d.norm() > 1e-12 && n.norm() > 0 && d.normalized().cross(n).norm() > kOffNormalSine)
             n = d.normalized();
           if (n.norm() > 0) st.projector = n * n.transpose();
           if (faceNormal.norm() > 0) st.normal = faceNormal.normalized();
@@ -539,7 +553,7 @@ struct Builder {
 
   Eigen::Matrix<double, M, M> smoothLt() const {
     Eigen::MatrixXd S = CubicBSpline::smoothnessMatrix(M);
-    Eigen::LLT<Eigen::MatrixXd> llt(S + 1e-14 * Eigen::MatrixXd::Identity(M, M));
+    Eigen::LLT<Eigen::MatrixXd> llt(S + kSmoothnessShift * Eigen::MatrixXd::Identity(M, M));
     Eigen::MatrixXd L = llt.matrixL();
     return L.transpose();
   }
@@ -613,7 +627,7 @@ struct Builder {
       if (q == p && !eval) {
         AxisGaugeCost gc;
         gc.c0 = Vec3(V.c[q][0], V.c[q][1], V.c[q][2]);
-        gc.sqrtW = 1e-3;
+        gc.sqrtW = kAxisGaugeSqrtWeight;
         problem->AddResidualBlock(
             new ceres::AutoDiffCostFunction<AxisGaugeCost, 1, 3, 3>(new AxisGaugeCost(gc)), nullptr,
             V.c[q].data(), V.a[q].data());
@@ -705,9 +719,9 @@ struct Builder {
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = o.maxSolverIterations;
-    so.function_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
+    so.function_tolerance = kSolverFunctionTolerance;
+    so.gradient_tolerance = kSolverGradientTolerance;
+    so.parameter_tolerance = kSolverParameterTolerance;
     so.num_threads = 1;  // deterministic sums
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;

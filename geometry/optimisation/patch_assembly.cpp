@@ -135,9 +135,15 @@ double largestGap(const PatchAssembly& assembly, int samples) {
 
 namespace {
 
+// Scan samples of closestSideParameter: fine enough that the closest point's neighbourhood
+// (two samples wide) holds one minimum.
+constexpr int kSideScanSamples = 64;
+// Golden-section steps of closestSideParameter: 60 shrink the 2/64 bracket below 1e-14.
+constexpr int kSideGoldenSteps = 60;
+
 // The parameter of the point of a patch side closest to x: a scan, then golden-section search.
 double closestSideParameter(const RotationalPatch& patch, int side, const Vec3& x) {
-  const int n = 64;
+  const int n = kSideScanSamples;
   int best = 0;
   double bestD = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= n; ++i) {
@@ -149,7 +155,8 @@ double closestSideParameter(const RotationalPatch& patch, int side, const Vec3& 
   }
   const double lo = std::max(0.0, (best - 1.0) / n), hi = std::min(1.0, (best + 1.0) / n);
   return goldenSectionMinimum(
-      [&](double t) { return (sidePoint(patch, side, t) - x).squaredNorm(); }, lo, hi, 60);
+      [&](double t) { return (sidePoint(patch, side, t) - x).squaredNorm(); }, lo, hi,
+      kSideGoldenSteps);
 }
 
 }  // namespace

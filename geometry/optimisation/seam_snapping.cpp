@@ -9,6 +9,9 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Samples per contact of the gap that decides whether a seam is snapped.
+constexpr int kSnapGapSamples = 32;
+
 bool wholeProfile(const SidePiece& p) {
   if (isArcSide(p.side)) return false;
   return std::min(p.t0, p.t1) == 0.0 && std::max(p.t0, p.t1) == 1.0;
@@ -19,8 +22,8 @@ double profileV(int side, double t) { return side == 1 ? t : 1.0 - t; }
 
 double contactGap(const PatchAssembly& as, const SideContact& c) {
   double g = 0.0;
-  for (int j = 0; j <= 32; ++j) {
-    double s = j / 32.0;
+  for (int j = 0; j <= kSnapGapSamples; ++j) {
+    double s = static_cast<double>(j) / kSnapGapSamples;
     g = std::max(g, (sidePoint(as.patches[c.a.patch], c.a.side, c.a.at(s)) -
                      sidePoint(as.patches[c.b.patch], c.b.side, c.b.at(s)))
                         .norm());

@@ -11,6 +11,10 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// A cut by the symmetry plane within this fraction of an edge from its end moves that vertex
+// onto the plane instead (no slivers).
+constexpr double kCutSnapFraction = 1e-3;
+
 double diagonalOf(const MatX3& V) {
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
 }
@@ -82,9 +86,9 @@ Result<TriMesh> halfMesh(const TriMesh& mesh, const MirrorPlane& plane) {
       int a = t[k], b = t[(k + 1) % 3];
       if ((d[a] < 0 && d[b] > 0) || (d[a] > 0 && d[b] < 0)) {
         double s = d[a] / (d[a] - d[b]);
-        if (s < 1e-3)
+        if (s < kCutSnapFraction)
           putOnPlane(a);
-        else if (s > 1 - 1e-3)
+        else if (s > 1 - kCutSnapFraction)
           putOnPlane(b);
       }
     }

@@ -12,6 +12,13 @@ namespace {
 
 using Complex = std::complex<double>;
 
+// Normalised constraint weights are divided by this percentile of the weights and clipped at 1
+// (CrossFieldOptions::normalizeWeights): the top tenth all count fully.
+constexpr double kWeightScalePercentile = 0.9;
+// The Tikhonov term that keeps faces of unconstrained components solvable, relative to the
+// alignment weight per unit of mean face area: far below any constraint.
+constexpr double kTikhonovWeight = 1e-10;
+
 double angleIn(const FaceFrames& fr, int f, const Vec3& t) {
   return std::atan2(t.dot(fr.e2.row(f)), t.dot(fr.e1.row(f)));
 }
@@ -126,7 +133,7 @@ Status softTargets(const FaceFrames& fr, const std::vector<FieldConstraint>& con
   }
   double wScale = 1.0;
   if (options.normalizeWeights && !cw.empty()) {
-    wScale = percentile(cw, 0.9);
+    wScale = percentile(cw, kWeightScalePercentile);
     if (!(wScale > 0)) wScale = *std::max_element(cw.begin(), cw.end());
   }
   const int C = std::max<int>(1, static_cast<int>(cw.size()));
@@ -209,7 +216,7 @@ Status solveSmoothing(const TriMesh& mesh, const FaceFrames& fr, const std::vect
     rhs(2 * var[f] + 1) += tg.softTarget[f].imag();
   }
   // A tiny Tikhonov term keeps faces in components without any constraint solvable.
-  const double reg = 1e-10 * options.alignmentWeight * totalArea / F;
+  const double reg = kTikhonovWeight * options.alignmentWeight * totalArea / F;
   for (int i = 0; i < 2 * nFree; ++i) T.emplace_back(i, i, reg);
   Eigen::SparseMatrix<double> A(2 * nFree, 2 * nFree);
   A.setFromTriplets(T.begin(), T.end());

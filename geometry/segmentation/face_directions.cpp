@@ -13,6 +13,15 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// FaceDirectionOptions::maxFitFaces is raised to at least this: fewer faces than this do not
+// pin down an axis and a profile.
+constexpr int kMinFitFaces = 8;
+// The projected axis is a face's direction while it keeps at least this length (the normal at
+// least 30 degrees from the axis); nearer the axis the arc direction is the steadier one.
+constexpr double kMinProjectedAxis = 0.5;
+// Sample faces per parallel task (the result does not depend on it).
+constexpr size_t kFacesPerTask = 4;
+
 // Faces in order of their ring (vertex-neighbourhood distance) from a seed face, up to maxRings:
 // order[0, levelEnd[n]) is the n-ring region.
 struct Rings {
@@ -92,7 +101,7 @@ Result<std::vector<FaceDirection>> computeFaceDirections(const TriMesh& mesh,
   GeneralFitOptions withU = options.fit;
   withU.uniqueness = true;
   const int maxRings = std::max(1, options.maxRings);
-  const int maxFit = std::max(8, options.maxFitFaces);
+  const int maxFit = std::max(kMinFitFaces, options.maxFitFaces);
 
   auto work = [&](const tbb::blocked_range<size_t>& range) {
     std::vector<int> mark(F, -1);
@@ -142,7 +151,7 @@ Result<std::vector<FaceDirection>> computeFaceDirections(const TriMesh& mesh,
       Vec3 arc = axis.direction.cross(centroid - axis.point);
       arc -= arc.dot(nf) * nf;
       if (arc.norm() > 0) arc = nf.cross(arc.normalized());
-      if (t.norm() >= 0.5) {
+      if (t.norm() >= kMinProjectedAxis) {
         d.direction = t.normalized();
       } else if (arc.norm() > 0) {
         d.direction = arc;
@@ -152,7 +161,7 @@ Result<std::vector<FaceDirection>> computeFaceDirections(const TriMesh& mesh,
       d.weight = d.nMax * (std::isfinite(d.uniqueness) ? d.uniqueness : 0.0);
     }
   };
-  const tbb::blocked_range<size_t> all(0, faces.size(), 4);
+  const tbb::blocked_range<size_t> all(0, faces.size(), kFacesPerTask);
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);
     arena.execute([&] { tbb::parallel_for(all, work); });

@@ -11,6 +11,10 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Rounds of exchangeBracketingPaths at most: each round makes at most one exchange, and a
+// layout needs a handful; the cap only stops a cycle of exchanges.
+constexpr int kMaxExchangeRounds = 32;
+
 std::vector<int> pathNodes(const LayoutPath& p, bool bothOrientations) {
   std::vector<int> nodes;
   if (p.directions.empty()) return nodes;
@@ -242,7 +246,7 @@ int exchangeBracketingPaths(const std::vector<LayoutPath>& pool, PatchAssessor& 
     }
     return id < 0 ? -1 : id;
   };
-  for (int round = 0; round < 32; ++round) {
+  for (int round = 0; round < kMaxExchangeRounds; ++round) {
     bool changed = false;
     const LayoutTopology& topo = state.topology();
     for (int t = 0; t < static_cast<int>(topo.patches.size()) && !changed; ++t) {

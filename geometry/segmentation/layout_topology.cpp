@@ -14,6 +14,10 @@ namespace {
 
 Vec3 P(const TriMesh& m, int v) { return toEigen(m.point(OpenMesh::VertexHandle(v))); }
 
+// A corner node whose interior angle exceeds this turns by three quarters (concave), below by
+// one: halfway between a straight pass (pi) and a concave right angle (3 pi / 2).
+constexpr double kConcaveCornerAngle = 1.25 * M_PI;
+
 }  // namespace
 
 std::vector<std::vector<int>> PatchTopology::sides() const {
@@ -293,7 +297,7 @@ void addLoopNodes(const CutMesh& cm, const std::vector<char>& isNode,
       corner = !surfaceCorners.empty() && surfaceCorners[lp[i]];
     else
       corner = false;
-    node.quarterTurns = !corner ? 2 : (node.angle > 1.25 * M_PI ? 3 : 1);
+    node.quarterTurns = !corner ? 2 : (node.angle > kConcaveCornerAngle ? 3 : 1);
     patch.nodes.push_back(node);
   }
 }

@@ -13,7 +13,11 @@ constexpr int kRoomyFacesPerCorner = 64;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-}
+// Taubin's lambda and mu of taubinSmooth: |mu| a little above lambda, so that a pair of steps
+// removes the zigzag without shrinking the polyline.
+constexpr double kTaubinLambda = 0.5;
+constexpr double kTaubinMu = -0.53;
+}  // namespace
 
 double quadDeltaB(const QuadRegion& region, const PatchFitOptions& options, PatchFit* fit,
                   std::string* why) {
@@ -31,7 +35,7 @@ void taubinSmooth(std::vector<Vec3>& x, int iterations, const std::vector<Vec3>&
   if (n < 3) return;
   std::vector<Vec3> y(n);
   for (int it = 0; it < iterations; ++it)
-    for (double step : {0.5, -0.53}) {
+    for (double step : {kTaubinLambda, kTaubinMu}) {
       y = x;
       for (size_t i = 1; i + 1 < n; ++i) {
         Vec3 d = step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);

@@ -13,6 +13,10 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Taubin's mu of the side smoothing is -(lambda + this): |mu| a little above lambda, so that a
+// pair of steps does not shrink the side.
+constexpr double kTaubinMuExcess = 0.03;
+
 using Pair = std::pair<int, int>;
 Pair key(int a, int b) { return a < b ? Pair(a, b) : Pair(b, a); }
 
@@ -83,7 +87,7 @@ std::vector<Vec2> smoothedSide(const Eigen::MatrixX2d& uv, const Strip& strip,
   std::vector<Vec2> x(m + 1);
   for (int i = 0; i <= m; ++i) x[i] = uv.row(strip.local.at(chain[i])).transpose();
   for (int it = 0; it < o.smoothingIterations; ++it)
-    for (double step : {o.smoothingStep, -o.smoothingStep - 0.03}) {  // Taubin: lambda, mu
+    for (double step : {o.smoothingStep, -o.smoothingStep - kTaubinMuExcess}) {
       std::vector<Vec2> y = x;
       for (int i = 1; i < m; ++i) y[i] = x[i] + step * (0.5 * (x[i - 1] + x[i + 1]) - x[i]);
       x = y;

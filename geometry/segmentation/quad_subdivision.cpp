@@ -15,6 +15,12 @@ namespace rotpatch::geometry {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The angle error of a sub-quad that folds or degenerates in the map: far above any real quad's
+// (at most pi^2), so that it rules out that centre.
+constexpr double kDegenerateQuadError = 1e3;
+// Cost per unit of squared distance (in mean map edges) from the straight line, centre to split
+// point, of a spoke's first attempt: spokes stay near straight in the map.
+constexpr double kSpokeOffLineWeight = 2;
 
 Vec3 P(const TriMesh& m, int v) { return toEigen(m.point(OpenMesh::VertexHandle(v))); }
 
@@ -74,12 +80,12 @@ double quadAngleError(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d
   const Vec2 q[4] = {a, b, c, d};
   double area = 0;
   for (int i = 0; i < 4; ++i) area += q[i].x() * q[(i + 1) % 4].y() - q[(i + 1) % 4].x() * q[i].y();
-  if (!(area > 0)) return 1e3;  // folded or degenerate in the map
+  if (!(area > 0)) return kDegenerateQuadError;  // folded or degenerate in the map
   double e = 0;
   for (int i = 0; i < 4; ++i) {
     Vec2 u = q[(i + 3) % 4] - q[i], v = q[(i + 1) % 4] - q[i];
     double nu = u.norm(), nv = v.norm();
-    if (nu <= 0 || nv <= 0) return 1e3;
+    if (nu <= 0 || nv <= 0) return kDegenerateQuadError;
     double ang = std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0));
     e += (ang - M_PI / 2) * (ang - M_PI / 2);
   }
@@ -402,7 +408,7 @@ bool planSpokes(const Work& w, PatchSplitPlan& plan) {
         const double t =
             d.squaredNorm() > 0 ? std::clamp((m - A).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
         const double off = (A + t * d - m).norm() / uvEdge;
-        return len * (1 + 2 * off * off);
+        return len * (1 + kSpokeOffLineWeight * off * off);
       };
       std::vector<int> parent;
       auto d =

@@ -14,6 +14,20 @@ namespace rotpatch::geometry {
 
 namespace {
 
+// Progress of the stage after each step: the share of each step is about its time on the
+// generated surfaces (docs/design.md, segmentation).
+constexpr double kProgressDirections = 0.15;
+constexpr double kProgressField = 0.2;
+constexpr double kProgressCandidates = 0.3;
+constexpr double kProgressInsertion = 0.8;
+constexpr double kProgressSimplification = 0.85;
+constexpr double kProgressSubdivision = 0.9;
+constexpr double kProgressSideRemoval = 0.93;
+constexpr double kProgressEmbedding = 0.96;
+// Half-length of each cross of PatchLayout::fieldLines, in mean edge lengths: the crosses of
+// neighbouring faces do not touch.
+constexpr double kFieldCrossHalfLength = 0.3;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -144,7 +158,6 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
     return Status::invalidInput("segmentation: eps_s must be positive");
   SegmentOptions o = withSharedOptions(optionsIn);
 
-  // Progress of the stage: the share of each step is about its time on the generated surfaces.
   const std::string kStage = "segmentation";
   auto step = [&](double fraction) {
     reportProgress(o.progress, kStage, fraction);
@@ -158,12 +171,12 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   if (!directions) return directions.status();
   stats.sampledFaces = static_cast<int>(directions->size());
   stats.timeDirections = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.15));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressDirections));
   t = Clock::now();
   auto field = computeCrossField(mesh, toFieldConstraints(*directions), o.field);
   if (!field) return field.status();
   stats.timeField = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.2));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressField));
 
   // Section 3.3: candidates.
   t = Clock::now();
@@ -171,7 +184,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   const std::vector<LayoutPath> pool = candidatePool(mesh, tracer, o.candidates, o.seed);
   stats.candidates = static_cast<int>(pool.size());
   stats.timeCandidates = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.3));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressCandidates));
 
   // Insertion and removal of redundant paths.
   t = Clock::now();
@@ -180,23 +193,23 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   for (const auto& s : field->singularities) singular[s.vertex] = 1;
   LayoutState state(mesh, corners, o.topology);
   PatchAssessor assessor(mesh, corners, singular, o.assessment);
-  o.insertion.progress = ProgressRange(o.progress, kStage, 0.3, 0.8);
+  o.insertion.progress = ProgressRange(o.progress, kStage, kProgressCandidates, kProgressInsertion);
   InsertionReport report = insertPaths(tracer, pool, assessor, state, o.insertion);
-  ROTPATCH_RETURN_IF_ERROR(step(0.8));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressInsertion));
   stats.inserted = report.inserted;
   stats.insertionMessage = report.message;
   stats.timeInsertion = since(t);
   t = Clock::now();
   simplifyLayout(pool, assessor, state, stats);
   stats.timeSimplification = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.85));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressSimplification));
 
   // Quad subdivision, then removal of patch sides.
   t = Clock::now();
   SubdivisionReport sub = subdivideNonQuadPatches(state, singular, o.subdivision);
   stats.patchesSubdivided = sub.split;
   stats.timeSubdivision = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.9));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressSubdivision));
   for (const auto& p : state.topology().patches)
     if (!p.isQuad) {
       stats.fits = assessor.fitsComputed();
@@ -208,7 +221,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   t = Clock::now();
   stats.sidesRemoved = removePatchSides(assessor, state);
   stats.timeSideRemoval = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.93));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressSideRemoval));
 
   // Smoothing and embedding; the final patches.
   t = Clock::now();
@@ -217,7 +230,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
   stats.sidesSmoothed = embedded.sidesSmoothed;
   stats.sidesKept = embedded.sidesKept;
   stats.timeEmbedding = since(t);
-  ROTPATCH_RETURN_IF_ERROR(step(0.96));
+  ROTPATCH_RETURN_IF_ERROR(step(kProgressEmbedding));
 
   t = Clock::now();
   PatchLayout layout;
@@ -229,7 +242,7 @@ Result<PatchLayout> segment(const TriMesh& mesh, const SegmentOptions& optionsIn
     for (auto e : mesh.edges()) sum += mesh.calc_edge_length(e);
     return sum / std::max<size_t>(1, mesh.n_edges());
   }();
-  layout.fieldLines = fieldSegments(mesh, *field, 0.3 * meanEdge);
+  layout.fieldLines = fieldSegments(mesh, *field, kFieldCrossHalfLength * meanEdge);
   fitFinalPatches(topo, o, layout);
   stats.timeFinalFit = since(t);
   summariseLayout(*field, report, stats, o, layout);
