@@ -5,7 +5,7 @@
 // and 0.5% for each input. One run each (the counts and distances are deterministic; the times
 // are wall clock on a shared machine).
 //
-//   bench_closeness [--only NAME] [--tolerance F] [--no-frontier] [--pb]
+//   bench_closeness [--only NAME] [--tolerance F] [--no-frontier] [--no-pb]
 
 #include <algorithm>
 #include <chrono>
@@ -51,7 +51,7 @@ struct Outcome {
 
 Outcome runAt(const InputSurface& in, double tolerance, bool pb) {
   PipelineOptions o;
-  o.tolerance = tolerance;  // what `rotpatch run` does by default at 1%
+  o.tolerance = tolerance;  // what `rotpatch run` does by default at 1%, keeping the boundary
   o.preserveBoundary = pb;
   const auto t0 = std::chrono::steady_clock::now();
   auto res = runPipeline(in, o);
@@ -71,12 +71,12 @@ Outcome runAt(const InputSurface& in, double tolerance, bool pb) {
 int main(int argc, char** argv) {
   std::string only;
   double tolerance = 0.01;
-  bool frontier = true, pb = false;
+  bool frontier = true, pb = true;  // the CLI default keeps the boundary
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--tolerance") && i + 1 < argc) tolerance = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-frontier")) frontier = false;
-    else if (!std::strcmp(argv[i], "--pb")) pb = true;
+    else if (!std::strcmp(argv[i], "--no-pb")) pb = false;
   }
   std::vector<Input> inputs;
   for (const char* name : {"roof", "dome", "saddle", "tower"}) {
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
       inputs.push_back({std::filesystem::path(f).stem().string(), loadInputSurface(f)});
   }
   std::printf("bench_closeness: the default run (tolerance search, %.3g%% of the diagonal both ways%s), "
-              "~3,500 faces, one run each\n", tolerance * 100, pb ? ", --preserve-boundary" : "");
+              "~3,500 faces, one run each\n", tolerance * 100, pb ? ", boundary kept" : ", --no-preserve-boundary");
   std::printf("%-36s %4s %5s %6s %6s %6s %9s %9s %9s %7s %4s %3s %7s\n", "input", "n_p", "n_f", "n_t/n_f",
               "r", "eps_s", "hausdorff", "mesh->in", "in->mesh", "dihed", "met", "att", "t (s)");
   std::vector<double> rs, transitions, times;

@@ -465,7 +465,7 @@ void addPostProcessingOptions(std::vector<ConfigOption>& v) {
 void addStrategyOptions(std::vector<ConfigOption>& v) {
   v.push_back(boolean("options.preserve_boundary", "4.1",
                       "keep the boundary: larger closeness weights on it, its vertices kept on it, its "
-                      "corners on the design's corners",
+                      "corners on the design's corners (default on; --no-preserve-boundary: off)",
                       REF(bool, pipeline.preserveBoundary), "--preserve-boundary"));
   v.push_back(real("options.boundary_weight", "4.1",
                    "closeness weight factor on boundary samples with preserve_boundary",
@@ -916,6 +916,8 @@ void RunFlags::add(CLI::App* cmd) {
   cmd->add_flag("--dxf", *dxfOnly_, "With --fabricate: the DXF sheets (only, unless --step)");
   cmd->add_flag("--ap242", "STEP AP242 instead of AP214 (config export.step_schema)");
   cmd->add_flag("--no-diagonals", "Square frames without diagonal webs (config fabrication.diagonals)");
+  cmd->add_flag("--no-preserve-boundary",
+                "Let the boundary move freely (config options.preserve_boundary = false)");
   cmd->add_option("--max-deviation", *maxDeviation_,
                   "Retired alias of --tolerance as a fraction of the diagonal (0.01 = --tolerance 1%)");
 }
@@ -961,6 +963,11 @@ Result<RunConfig> RunFlags::resolve() const {
   if (cmd_->get_option("--ap242")->count() > 0)
     c.exportOptions.stepOptions.schema = exporters::StepSchema::kAP242;
   if (cmd_->get_option("--no-diagonals")->count() > 0) c.fabrication.diagonals = false;
+  if (cmd_->get_option("--no-preserve-boundary")->count() > 0) {
+    if (cmd_->get_option("--preserve-boundary")->count() > 0)
+      return Status::invalidInput("--no-preserve-boundary: contradicts --preserve-boundary");
+    c.pipeline.preserveBoundary = false;
+  }
   ROTPATCH_RETURN_IF_ERROR(exporters::validateExportOptions(c.exportOptions));
   return c;
 }

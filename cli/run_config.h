@@ -24,8 +24,14 @@ namespace rotpatch::cli {
 struct RunConfig {
   geometry::SurfaceCheckOptions check;  ///< input repair and validation
   geometry::CadMeshOptions cad;         ///< STEP / IGES input
-  geometry::PipelineOptions
-      pipeline;  ///< Sections 3-4 (pipeline.edgeLength is set from edgeLength)
+  /// Sections 3-4 (pipeline.edgeLength is set from edgeLength). `rotpatch run` keeps the
+  /// boundary by default (Section 4.1, options.preserve_boundary): measured both ways, a result
+  /// that shrinks from the design's boundary misses the tolerance (docs/design.md, pipeline).
+  geometry::PipelineOptions pipeline = [] {
+    geometry::PipelineOptions o;
+    o.preserveBoundary = true;
+    return o;
+  }();
   /// l* in the input's units (Section 3.5, 4.1); 0: about pipeline.targetFaces faces.
   double edgeLength = 0.0;
   /// The design tolerance (parseTolerance): "1%" of the bounding-box diagonal, a length with a

@@ -119,9 +119,12 @@ TEST(CliConfig, FlagsOverrideTheFileAndDirConfigJsonRepeatsTheRunExactly) {
                      "[segmentation]\neps_s = 0.001\n[pictures]\nwidth = 400\nheight = 300\n");
   CommandResult a = testing::runCommand(
       cli() + " run canopy.obj --out a --config mine.toml --eps-s 0.004", dir.path().string());
-  ASSERT_EQ(a.exitCode, 0) << a.err;
+  // One run at eps_s 0.004 (an RMS of 6% of the size) is not within the default 1%: exit 1,
+  // everything written all the same.
+  ASSERT_EQ(a.exitCode, 1) << a.err;
   const auto cfg = nlohmann::json::parse(testing::readText(dir.file("a/config.json")));
   EXPECT_EQ(cfg["segmentation"]["eps_s"], 0.004);  // the flag over the file
+  EXPECT_EQ(cfg["options"]["tolerance_search"], false);  // an explicit --eps-s: one run
   EXPECT_EQ(cfg["post_processing"]["delta_s"], 0.08);
   EXPECT_EQ(cfg["optimization"]["wc"], 12.0);
   EXPECT_EQ(cfg["optimization"]["wg"], 1.0);  // a default
@@ -131,7 +134,7 @@ TEST(CliConfig, FlagsOverrideTheFileAndDirConfigJsonRepeatsTheRunExactly) {
 
   CommandResult b = testing::runCommand(cli() + " run canopy.obj --out b --config a/config.json",
                                         dir.path().string());
-  ASSERT_EQ(b.exitCode, 0) << b.err;
+  ASSERT_EQ(b.exitCode, 1) << b.err;  // the same run: one at eps_s 0.004 (config.json says so)
   for (const char* f : {"config.json", "quadmesh.obj", "patches.json", "layout.json", "pictures/quadmesh.png",
                         "pictures/quadmesh.svg"}) {
     SCOPED_TRACE(f);

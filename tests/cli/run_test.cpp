@@ -201,6 +201,8 @@ TEST(RunCommand, SameInputAndSeedGiveIdenticalFiles) {
     a.erase(k);
     b.erase(k);
   }
+  for (nlohmann::json* j : {&a, &b})
+    for (auto& attempt : (*j)["tolerance_search"]) attempt.erase("t_seconds");
   EXPECT_EQ(a.dump(), b.dump());
 }
 
@@ -242,7 +244,8 @@ TEST(RunCommand, SymmetryGivesAMirrorSymmetricMesh) {
 TEST(RunCommand, FabricateWritesTheFabricationFilesOfTheRun) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
-  CommandResult r = run(mesh, dir.file("out"), "--edge-length 1.0 --fabricate --units m");
+  // Panels of 1 m on this small canopy are not meant to meet a tolerance: --tolerance 0.
+  CommandResult r = run(mesh, dir.file("out"), "--edge-length 1.0 --fabricate --units m --tolerance 0");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   for (const char* f :
        {"out/quadmesh.obj", "out/report.json", "out/fab/assembly.step", "out/fab/schedule.csv",
