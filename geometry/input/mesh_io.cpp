@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -42,12 +44,26 @@ Result<std::string> slurp(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) return Status::io(path + ": file does not exist");
   if (std::filesystem::is_directory(path, ec))
     return Status::io(path + ": is a directory, not a file");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxMeshFileBytes)
+    return fail(path, "file of " + std::to_string(bytes) + " bytes, larger than the " +
+                          std::to_string(kMaxMeshFileBytes >> 20) + " MiB limit for a mesh");
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::io(path + ": cannot be opened for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return Status::io(path + ": read error");
   return ss.str();
+}
+
+// "announces N <what>, more than the file's B bytes can hold": a count refused before anything
+// is allocated for it.
+Status tooMany(const std::string& path, const std::string& header, double count,
+               const std::string& what, size_t bytes) {
+  char n[32];
+  std::snprintf(n, sizeof n, count < 1e15 ? "%.0f" : "%.3g", count);
+  return fail(path, header + " announces " + n + " " + what + ", more than the file's " +
+                        std::to_string(bytes) + " bytes can hold");
 }
 
 Status checkFinite(const std::string& path, const Vec3& p, size_t index) {
@@ -130,6 +146,10 @@ Result<PolygonSoup> readOff(const std::string& path, const std::string& text) {
   const bool normals = header.find('N') != std::string::npos;
   long nv = -1, nf = -1, ne = -1;
   if (!(in >> nv >> nf >> ne) || nv < 0 || nf < 0) return fail(path, "malformed OFF counts");
+  // A vertex is at least three numbers and a face four, each a digit and a separator.
+  if (6.0 * static_cast<double>(nv) + 8.0 * static_cast<double>(nf) > clean.size() + 1.0)
+    return tooMany(path, "OFF header", static_cast<double>(nv), "vertices and " +
+                   std::to_string(nf) + " faces", text.size());
   PolygonSoup soup;
   std::string rest;
   std::getline(in, rest);
@@ -152,13 +172,16 @@ Result<PolygonSoup> readOff(const std::string& path, const std::string& text) {
   for (long f = 0; f < nf; ++f) {
     long k;
     if (!(in >> k) || k < 3) return fail(path, "malformed face " + std::to_string(f + 1));
-    std::vector<int> face(k);
+    if (2.0 * static_cast<double>(k) > clean.size())
+      return tooMany(path, "face " + std::to_string(f + 1), static_cast<double>(k), "corners",
+                     text.size());
+    std::vector<int> face;
     for (long j = 0; j < k; ++j) {
       long idx;
       if (!(in >> idx)) return fail(path, "malformed face " + std::to_string(f + 1));
       if (idx < 0 || idx >= nv)
         return fail(path, "face " + std::to_string(f + 1) + ": index out of range");
-      face[j] = static_cast<int>(idx);
+      face.push_back(static_cast<int>(idx));
     }
     std::getline(in, rest);  // colours
     soup.addFace(std::move(face));
@@ -314,7 +337,8 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
       ls >> format;
     } else if (kw == "element") {
       PlyElement e;
-      ls >> e.name >> e.count;
+      if (!(ls >> e.name >> e.count) || e.count < 0)
+        return fail(path, "malformed PLY element line '" + line + "'");
       elements.push_back(e);
     } else if (kw == "property") {
       if (elements.empty()) return fail(path, "PLY property before any element");
@@ -337,6 +361,19 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
   if (!ascii && !little && format != "binary_big_endian")
     return fail(path, "PLY format '" + format + "' not supported");
   const bool swap = !ascii && !little;  // this machine is little-endian
+  // The fewest bytes the elements announced can take: binary, their fixed-size values and list
+  // counts; ASCII, a digit and a separator per value. An element without properties counts one.
+  const size_t bodyBytes = text.size() - bodyStart;
+  double leastBytes = 0.0;
+  for (const auto& e : elements) {
+    double each = 0.0;
+    for (const auto& p : e.props)
+      each += ascii ? 2.0 : plyTypeSize(p.countType.empty() ? p.type : p.countType);
+    leastBytes += static_cast<double>(e.count) * std::max(each, 1.0);
+    if (leastBytes > bodyBytes + 1.0)
+      return tooMany(path, "PLY header", static_cast<double>(e.count), e.name + " elements",
+                     text.size());
+  }
 
   PolygonSoup soup;
   std::istringstream atext(ascii ? text.substr(bodyStart) : std::string());
@@ -381,12 +418,17 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
           if (static_cast<int>(k) == iz) p.z() = v;
         } else {
           double cnt;
-          if (!readValue(prop.countType, cnt) || cnt < 0)
+          if (!readValue(prop.countType, cnt) || !(cnt >= 0))
             return fail(path, "PLY data ends early in " + e.name);
+          if (cnt > static_cast<double>(bodyBytes))
+            return tooMany(path, e.name + " " + std::to_string(i + 1), cnt, "list entries",
+                           text.size());
           for (long j = 0; j < static_cast<long>(cnt); ++j) {
             double v;
             if (!readValue(prop.type, v)) return fail(path, "PLY data ends early in " + e.name);
-            if (isFace && static_cast<int>(k) == iface) face.push_back(static_cast<int>(v));
+            // An index that no int holds is out of range (reported below).
+            const bool fits = v >= 0 && v < static_cast<double>(std::numeric_limits<int>::max());
+            if (isFace && static_cast<int>(k) == iface) face.push_back(fits ? static_cast<int>(v) : -1);
           }
         }
       }
