@@ -2,12 +2,18 @@
 #   make demo   install missing Debian packages, build Release, run the main job on a built-in example
 #   make test   the same set-up, then every test (ctest --no-tests=error)
 #   make bench  the same set-up, then the benchmarks in bench/
+#   make test-quick  the tests labelled quick (ctest -L quick; under a minute)
+#   make test-asan   a separate build (BUILD_DIR_ASAN) with ASan and UBSan, then the quick tests
+#   make fuzz        clang and libFuzzer, then each fuzz target for FUZZ_SECONDS (default 60)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 ROTPATCH := $(BUILD_DIR)/cli/rotpatch
+BUILD_DIR_ASAN ?= build-asan
+FUZZ_SECONDS ?= 60
+CCACHE_LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test test-quick test-asan fuzz bench clean
 
 all: build
 
@@ -26,8 +32,28 @@ demo: build
 test: build
 	@cd $(BUILD_DIR) && ctest --no-tests=error --output-on-failure -j $(JOBS)
 
+test-quick: build
+	@cd $(BUILD_DIR) && ctest --no-tests=error --output-on-failure -j $(JOBS) -L quick
+
+# Sanitizers: g++ -fsanitize=address,undefined on everything (the project's code and its tests);
+# the first undefined behaviour fails its test. Costs: docs/developer_guide.md.
+test-asan: deps
+	@cmake -S . -B $(BUILD_DIR_ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" $(CCACHE_LAUNCHER) \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+	  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+	  -DROTPATCH_BUILD_BENCH=OFF >/dev/null
+	@cmake --build $(BUILD_DIR_ASAN) -j $(JOBS)
+	@cd $(BUILD_DIR_ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest --no-tests=error --output-on-failure -j $(JOBS) -L quick
+
+fuzz:
+	@bash scripts/install_deps.sh --fuzz
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/fuzz.sh
+
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
 
 clean:
-	@rm -rf $(BUILD_DIR) out
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR_ASAN) build-fuzz out

@@ -703,14 +703,11 @@ void readRows(const json& mj, Reader& m, const std::map<std::string, int>& partI
   }
 }
 
-}  // namespace
-
-Result<FabricationModel> loadFabrication(const std::string& dir) {
-  const std::string partsPath = (fs::path(dir) / "parts.json").string();
-  const std::string modelPath = (fs::path(dir) / "model.json").string();
-  json pj, mj;
-  ROTPATCH_RETURN_IF_ERROR(parseJsonFile(partsPath, pj));
-  ROTPATCH_RETURN_IF_ERROR(parseJsonFile(modelPath, mj));
+/// parts.json (pj) and model.json (mj) into a model; `reading` names the file being read.
+Result<FabricationModel> readFabrication(const json& pj, const json& mj,
+                                         const std::string& partsPath,
+                                         const std::string& modelPath,
+                                         const std::string*& reading) {
   FabricationModel model;
   Reader r{partsPath, {}};
   if (!pj.is_object() || !pj.contains("classes") || !pj.contains("parts"))
@@ -721,7 +718,9 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
   std::map<std::string, int> partIndex, classIndex;
   ROTPATCH_RETURN_IF_ERROR(readParts(pj, r, model, partIndex));
   ROTPATCH_RETURN_IF_ERROR(readClasses(pj, r, partIndex, model, classIndex));
+  reading = &modelPath;
   Reader m{modelPath, {}};
+  if (!mj.is_object()) return Status::invalidInput(modelPath + ": not a JSON object");
   readModelSettings(mj, m, model);
   for (const auto& jp : mj.value("panel_list", json::array())) {
     model.panels.push_back(readPanel(jp, m));
@@ -733,6 +732,29 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
   readRows(mj, m, partIndex, classIndex, model);
   if (!m.ok()) return Status::invalidInput(m.error);
   return model;
+}
+
+}  // namespace
+
+Result<FabricationModel> loadFabrication(const std::string& dir) {
+  const std::string partsPath = (fs::path(dir) / "parts.json").string();
+  const std::string modelPath = (fs::path(dir) / "model.json").string();
+  json pj, mj;
+  ROTPATCH_RETURN_IF_ERROR(parseJsonFile(partsPath, pj));
+  ROTPATCH_RETURN_IF_ERROR(parseJsonFile(modelPath, mj));
+  // A value of another type than the one expected (a number for "class", a list for an object
+  // read with value()) makes nlohmann::json throw; that is bad input in the file being read.
+  // (Seen with tests/fuzz's fuzz_fabrication; uncaught, it ended `verify` and `export` with
+  // "internal error", exit 1.)
+  const std::string* reading = &partsPath;
+  try {
+    return readFabrication(pj, mj, partsPath, modelPath, reading);
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    const size_t b = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && b != std::string::npos) what = what.substr(b + 2);
+    return Status::invalidInput(*reading + ": a value of the wrong type (" + what + ")");
+  }
 }
 
 }  // namespace rotpatch::fabrication

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rotpatch needs, skipping those already present.
-# Usage: scripts/install_deps.sh   (run as root, or with sudo available)
+# Usage: scripts/install_deps.sh [--fuzz]   (run as root, or with sudo available)
+#   --fuzz  also clang and libFuzzer, for `make fuzz` only (make demo and make test need neither)
 set -euo pipefail
 
 packages=(
@@ -20,6 +21,10 @@ packages=(
 packages+=(chromium)
 if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
+
+if [[ ${1:-} == --fuzz ]]; then
+  packages+=(clang-14 lld libclang-rt-14-dev libfuzzer-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -103,3 +103,8 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 # The demo's quad mesh, parts and assembly, byte for byte (tests/golden/check_demo.sh).
 add_test(NAME Golden.DemoOutputsAreByteIdentical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_demo.sh $<TARGET_FILE:rotpatch>)
+set_tests_properties(Golden.DemoOutputsAreByteIdentical PROPERTIES LABELS "slow")
+
+# Labels quick / slow and scheduling of the discovered tests, applied after discovery.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  "${CMAKE_CURRENT_SOURCE_DIR}/test_labels.cmake")

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <filesystem>
+#include <random>
+
 #include "tests/support/test_support.h"
 
 namespace rotpatch {
@@ -76,6 +80,37 @@ TEST(CliInput, LargestComponentFlagAcceptsSeveralPieces) {
       "'" + testing::cliPath() + "' info two.obj --largest-component --json", dir.path());
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("\"faces\": 1"), std::string::npos) << r.out;
+}
+
+// 50 MB of random bytes under each mesh extension: refused with exit code 2 and one line naming
+// the file, nothing written (the readers stop at the first line or header they cannot use).
+TEST(CliInput, FiftyMegabytesOfRandomBytesAreRefusedWithOneLine) {
+  TempDir dir;
+  {
+    std::mt19937_64 rng(22);
+    std::string bytes(50u << 20, '\0');
+    for (size_t i = 0; i + 8 <= bytes.size(); i += 8) {
+      const uint64_t r = rng();
+      std::memcpy(&bytes[i], &r, 8);
+    }
+    testing::writeText(dir.file("random.bin"), bytes);
+  }
+  for (const char* ext : {"obj", "ply", "off", "stl"}) {
+    const std::string name = std::string("random.") + ext;
+    SCOPED_TRACE(name);
+    std::filesystem::create_hard_link(dir.file("random.bin"), dir.file(name));
+    const auto before = dir.entries();
+    CommandResult r =
+        testing::runCommand("'" + testing::cliPath() + "' info " + name, dir.path());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(name + ": "), std::string::npos) << r.err;
+    r = testing::runCommand("'" + testing::cliPath() + "' --quiet run " + name + " --out out",
+                            dir.path());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(dir.entries(), before) << "a file was written";
+  }
 }
 
 TEST(CliInput, UnknownOptionIsExitCode2) {

@@ -13,6 +13,7 @@
 #include "examples/generators/c1_sweep.h"
 #include "examples/generators/sampling.h"
 #include "geometry/input/mesh_io.h"
+#include "geometry/meshing/post_process.h"
 #include "geometry/model/rotational_patch.h"
 #include "tests/support/quad_checks.h"
 #include "tests/support/test_support.h"
@@ -91,8 +92,12 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_EQ(rep["eps_s"].get<double>(), 0.0025);
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_TRUE(rep["transition_converged"].is_boolean());
-  EXPECT_GE(rep["transition_rounds"].get<int>(), 0);
-  EXPECT_GE(rep["largest_gap"].get<double>(), 0.0);
+  // The growth rounds stop at post_processing.max_iterations (0: the mesh-size default).
+  EXPECT_LE(rep["transition_rounds"].get<int>(),
+            geometry::growthRounds(0, static_cast<int>(readObjIndependently(
+                                          dir.file("out/quadmesh.obj")).faces.size())));
+  // The canopy is one C1 assembly: the optimised patches meet within the deviation allowed.
+  EXPECT_LE(rep["largest_gap"].get<double>(), rep["max_deviation"].get<double>());
   EXPECT_EQ(rep["folded_edges"].get<int>(), 0);
   EXPECT_GT(rep["stages"].size(), 5u);
   // Recount from quadmesh.obj.
@@ -122,7 +127,12 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_LE(transition, 0.02 * nf);
   // The default epsilon_s is loose (a mean squared distance): the canopy may become one patch,
   // a few percent of the diagonal away; the deviations are consistent and bounded.
-  EXPECT_GE(rep["rms_deviation"].get<double>(), 0.0);
+  // An RMS of N distances lies between max / sqrt(N) and max (N: the final mesh's vertices and
+  // face centres); a mean over a different set, or a zero, falls outside.
+  const double samples = static_cast<double>(q.points.size() + q.faces.size());
+  EXPECT_GE(rep["rms_deviation"].get<double>(),
+            rep["max_deviation"].get<double>() / std::sqrt(samples));
+  EXPECT_GT(rep["max_deviation"].get<double>(), 0.0);
   EXPECT_LE(rep["rms_deviation"].get<double>(), rep["max_deviation"].get<double>());
   EXPECT_LT(rep["max_deviation"].get<double>(), 0.05);
   // patches.json reproduces the fixed faces' corners (docs/formats.md): face (i, j) of patch id

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <map>
 #include <random>
 #include <set>
@@ -143,7 +142,7 @@ TEST(Nesting, FullSheetsOfOneClassRepeat) {
 }
 
 // Many small panels (about 180 per sheet): packed on shelves, still inside, apart and complete,
-// with a yield a fabricator accepts for near-rectangular parts, and fast.
+// with a yield a fabricator accepts for near-rectangular parts (its speed: bench_export).
 TEST(Nesting, ManySmallPartsGoOnShelves) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> size(120.0, 200.0), jitter(-10.0, 10.0);
@@ -160,15 +159,11 @@ TEST(Nesting, ManySmallPartsGoOnShelves) {
     shapes.push_back(s);
   }
   NestingOptions o;
-  const auto t0 = std::chrono::steady_clock::now();
   auto r = nestParts(shapes, o);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(r) << r.status().message();
   EXPECT_TRUE(r->unplaced.empty());
   checkNesting(shapes, *r, o);
   EXPECT_GT(r->yield(), 0.6);
-  EXPECT_LT(seconds, 5.0);  // the no-fit-polygon placer needs minutes here
   // Shelves are used: every part's rotated box rests on a shelf, so parts of one sheet share
   // few distinct lowest y values (one per shelf), far fewer than parts.
   std::map<int, std::set<long>> bottoms;

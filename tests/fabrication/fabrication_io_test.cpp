@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -71,6 +72,39 @@ TEST(FabricationIo, WrittenModelReadsBack) {
     // The schedule has a header and one line per class.
     EXPECT_EQ(testing::lineCount(testing::readText(dir.file("fab/schedule.csv"))),
               1 + static_cast<int>(m.classes.size()));
+  }
+}
+
+// Values of the wrong type (a number where a string is read with value(), a list where an
+// object is) made nlohmann::json throw out of loadFabrication, and `verify` / `export` end with
+// "internal error" (exit 1). Seen with tests/fuzz's fuzz_fabrication; now a one-line bad input
+// naming the file.
+TEST(FabricationIo, FuzzValuesOfTheWrongTypeAreBadInputNamingTheFile) {
+  const FabricationModel m = sampleModel(FrameType::kSquare);
+  struct Spoil {
+    std::string file;
+    std::function<void(nlohmann::json&)> change;
+  };
+  const std::vector<Spoil> spoils = {
+      {"parts.json", [](nlohmann::json& j) { j["parts"][0]["class"] = 5; }},
+      {"model.json", [](nlohmann::json& j) { j["panel_list"][0]["surface"] = nlohmann::json::array(); }},
+      {"model.json", [](nlohmann::json& j) { j["rows"][0]["class"] = true; }},
+      {"model.json", [](nlohmann::json& j) { j = 5; }},
+  };
+  for (size_t k = 0; k < spoils.size(); ++k) {
+    SCOPED_TRACE(spoils[k].file + " #" + std::to_string(k));
+    testing::TempDir dir;
+    ASSERT_TRUE(writeFabrication(dir.path().string(), m).isOk());
+    const std::string path = dir.file(spoils[k].file);
+    nlohmann::json j = nlohmann::json::parse(testing::readText(path));
+    spoils[k].change(j);
+    testing::writeText(path, j.dump());
+    Result<FabricationModel> back = Status::internal("not read");
+    ASSERT_NO_THROW(back = loadFabrication(dir.path().string()));
+    ASSERT_FALSE(back.isOk());
+    EXPECT_EQ(back.status().code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(back.status().message().rfind(path + ": ", 0), 0u) << back.status().message();
+    EXPECT_EQ(back.status().message().find('\n'), std::string::npos);
   }
 }
 

@@ -230,5 +230,89 @@ TEST(InputSurface, NormalisesLongestEdgeToOneAndMapsBack) {
   }
 }
 
+// Found by fuzz_mesh_obj: a triangle and a quad on the same three corners pass the polygon
+// checks, but the quad's shorter diagonal (1-3) makes a second triangle 1 2 3, which OpenMesh
+// refused with an assertion ("internal error", exit 1). Now a one-line invalid input.
+TEST(InputSurface, FuzzQuadWhoseDiagonalDuplicatesATriangleIsRefused) {
+  TempDir dir;
+  writeText(dir.file("overlap.obj"),
+            "v 2 0 0\nv 1 -2 2\nv 1 1 0\nv 5 2 0\nf 1 2 3\nf 1 2 3 4\n");
+  auto soup = readPolygonSoup(dir.file("overlap.obj"));
+  ASSERT_TRUE(soup) << soup.status().message();
+  ASSERT_TRUE(repairAndValidate(soup.value(), "overlap.obj")) << "the polygons alone are valid";
+  auto in = loadInputSurface(dir.file("overlap.obj"));
+  ASSERT_FALSE(in);
+  EXPECT_EQ(in.status().code(), ErrorCode::kInvalidInput);
+  EXPECT_NE(in.status().message().find("overlap.obj: polygons whose triangulation overlaps"),
+            std::string::npos)
+      << in.status().message();
+}
+
+// Counts in a header that the file's size cannot hold are refused before anything is allocated
+// for them (a 40-byte file cannot hold 10^12 vertices, nor a face of 3 * 10^9 corners).
+TEST(MeshIo, CountsTheFileCannotHoldAreRefused) {
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::string plyHead = "ply\nformat ascii 1.0\nelement vertex ";
+  const std::string plyProps =
+      "\nproperty double x\nproperty double y\nproperty double z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string binHead =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uint int vertex_indices\nend_header\n";
+  std::string binBody(36, '\0');
+  binBody += std::string("\xff\xff\xff\x7f", 4);  // a list of 2^31 - 1 indices
+  const std::vector<Case> cases = {
+      {"big.off", "OFF\n1000000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "OFF header announces 1000000000000 vertices"},
+      {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3000000000 0 1 2\n",
+       "face 1 announces 3000000000 corners"},
+      {"big.ply", plyHead + "1000000000000" + plyProps + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "PLY header announces 1000000000000 vertex elements"},
+      {"list.ply", binHead + binBody, "face 1 announces 2147483647 list entries"},
+      {"negative.ply", plyHead + "-3" + plyProps + "3 0 1 2\n", "malformed PLY element line"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    TempDir dir;
+    writeText(dir.file(c.name), c.text);
+    auto soup = readPolygonSoup(dir.file(c.name));
+    ASSERT_FALSE(soup);
+    EXPECT_EQ(soup.status().code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(soup.status().message().rfind(dir.file(c.name) + ": ", 0), 0u)
+        << soup.status().message();
+    EXPECT_NE(soup.status().message().find(c.expected), std::string::npos)
+        << soup.status().message();
+  }
+}
+
+// A PLY face index no int holds (5e9 in ASCII) is out of range, not a conversion overflow.
+TEST(MeshIo, PlyIndexBeyondIntIsOutOfRange) {
+  TempDir dir;
+  writeText(dir.file("idx.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+            "property double z\nelement face 1\nproperty list uchar double vertex_indices\n"
+            "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5e9\n");
+  auto soup = readPolygonSoup(dir.file("idx.ply"));
+  ASSERT_FALSE(soup);
+  EXPECT_NE(soup.status().message().find("face 1: index out of range"), std::string::npos)
+      << soup.status().message();
+}
+
+// A file larger than kMaxMeshFileBytes is refused before it is read (a sparse file: no disk).
+TEST(MeshIo, FileAboveTheSizeLimitIsRefusedUnread) {
+  TempDir dir;
+  const std::string path = dir.file("huge.stl");
+  writeText(path, "solid x\n");
+  std::filesystem::resize_file(path, kMaxMeshFileBytes + 1);
+  auto soup = readPolygonSoup(path);
+  ASSERT_FALSE(soup);
+  EXPECT_EQ(soup.status().code(), ErrorCode::kInvalidInput);
+  EXPECT_NE(soup.status().message().find("larger than the 1024 MiB limit"), std::string::npos)
+      << soup.status().message();
+}
+
 }  // namespace
 }  // namespace rotpatch::geometry

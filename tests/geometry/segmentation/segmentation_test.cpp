@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <set>
 
 #include "geometry/input/input_surface.h"
@@ -260,18 +259,15 @@ TEST(Segmentation, SameInputAndSeedGiveTheSameLayout) {
   EXPECT_EQ(a->mesh.n_vertices(), b->mesh.n_vertices());
 }
 
-// An impossible threshold stops within a bounded time with a message saying how far it got.
+// An impossible threshold stops (after o.insertion.maxPaths insertions) with a message saying how
+// far it got. How long that takes is for bench_segment, not for a test.
 TEST(Segmentation, ImpossibleThresholdEndsWithAClearMessage) {
   examples::GridOptions g;
   g.nu = g.nv = 20;
   SegFixture fx = testing::makeFixture(examples::waveRoof(), g);
   SegmentOptions o = testOptions(1e-12);
   o.insertion.maxPaths = 6;
-  const auto t0 = std::chrono::steady_clock::now();
   auto layout = segment(fx.mesh, o);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 120.0);
   if (layout.isOk()) {
     EXPECT_FALSE(layout->converged);
     EXPECT_NE(layout->message.find("stopped after"), std::string::npos) << layout->message;
