@@ -104,6 +104,7 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 # The demo's quad mesh, parts and assembly, byte for byte (tests/golden/check_demo.sh).
 add_test(NAME Golden.DemoOutputsAreByteIdentical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_demo.sh $<TARGET_FILE:rotpatch>)
+set_tests_properties(Golden.DemoOutputsAreByteIdentical PROPERTIES LABELS "slow")
 
 # Includes flow one way through the stages and modules; the developer guide's module map lists
 # every geometry header once, under its stage (tests/architecture/).
@@ -113,3 +114,7 @@ add_test(NAME Architecture.IncludesFlowOneWay
 add_test(NAME Architecture.ModuleMapListsEveryHeader
   COMMAND ${ROTPATCH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_map.py
     ${PROJECT_SOURCE_DIR})
+
+# Labels quick / slow and scheduling of the discovered tests, applied after discovery.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  "${CMAKE_CURRENT_SOURCE_DIR}/test_labels.cmake")
