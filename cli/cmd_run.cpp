@@ -123,8 +123,8 @@ Status fabricateStage(const std::string& tmp, const RunConfig& cfg, StderrProgre
   return Status::ok();
 }
 
-/// The warnings and the summary of a run that is in place; the exit code (a failure where the
-/// deviation search missed its bound).
+/// The warnings and the summary of a run that is in place; the exit code (1 where the layout
+/// stayed above eps_s or the deviation search missed its bound).
 int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineOptions& po,
               const geometry::PipelineResult& res, const geometry::RunStatistics& stats,
               const exporters::ExportReport& exported) {
@@ -142,6 +142,7 @@ int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineOp
   }
   for (const auto& p : exported.totals.unplacedParts)
     warn(p + " is larger than a sheet: not nested");
+  flushWarnings();
   if (!globalOptions().quiet) {
     std::ostringstream s;
     s.precision(4);
@@ -159,13 +160,14 @@ int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineOp
     std::cerr << s.str() << std::endl;
   }
   if (cfg.fabricate) printExportReport(o.out + "/fab", exported);
-  return searchMissed ? kExitFailure : kExitOk;
+  return searchMissed || !res.layout.converged ? kExitFailure : kExitOk;
 }
 
 int runCommand(const RunOpts& o) {
   auto resolved = o.flags.resolve();
   if (!resolved) return reportFailure(resolved.status());
   RunConfig cfg = resolved.value();
+  if (globalOptions().threads >= 0) cfg.pipeline.threads = globalOptions().threads;
   StderrProgress progress(globalOptions().quiet);
   installInterruptHandler();
   StagedDirectory staged(o.out);

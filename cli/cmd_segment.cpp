@@ -1,8 +1,9 @@
-// rotpatch segment MESH --out DIR [--eps-s E] [--seed N] [--threads N]: the quad patch layout of
-// paper Sections 3.2-3.3 (the rotation-aligned cross-field and the traced paths), written as
+// rotpatch segment MESH --out DIR [--eps-s E] [--seed N]: the quad patch layout of paper
+// Sections 3.2-3.3 (the rotation-aligned cross-field and the traced paths), written as
 // DIR/layout.json, DIR/layout.obj and DIR/field.obj (docs/formats.md).
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -21,7 +22,6 @@ void registerSegment(CLI::App& app) {
     std::string out;
     double epsS = 0.0025;
     unsigned seed = 1;
-    int threads = 0;
     int triangles = geometry::RemeshOptions().targetTriangles;
     bool largest = false;
   };
@@ -46,9 +46,6 @@ void registerSegment(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the face sample and the path sources")
       ->capture_default_str();
-  cmd->add_option("--threads", opts->threads,
-                  "Threads (0: all cores); the result does not depend on it")
-      ->capture_default_str();
   cmd->add_option("--triangles", opts->triangles,
                   "About how many triangles the surface is remeshed to")
       ->capture_default_str();
@@ -59,10 +56,6 @@ void registerSegment(CLI::App& app) {
     const std::string& file = opts->mesh;
     if (!(opts->epsS > 0) || !std::isfinite(opts->epsS)) {
       exitCode() = reportFailure(Status::invalidInput(file + ": --eps-s must be positive"));
-      return;
-    }
-    if (opts->threads < 0) {
-      exitCode() = reportFailure(Status::invalidInput(file + ": --threads must be 0 or more"));
       return;
     }
     if (opts->triangles < 100) {
@@ -89,7 +82,7 @@ void registerSegment(CLI::App& app) {
     geometry::SegmentOptions so;
     so.epsS = opts->epsS;
     so.seed = opts->seed;
-    so.threads = opts->threads;
+    so.threads = std::max(0, globalOptions().threads);
     geometry::SegmentStats stats;
     auto layout = segment(mesh, so, &stats);
     if (!layout) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <toml.hpp>
 
+#include "cli/cli_common.h"
 #include "cli/export_options.h"
 #include "geometry/core/atomic_file.h"
 #include "geometry/input/mesh_io.h"
@@ -735,9 +736,12 @@ Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::st
     const ConfigOption* option = nullptr;
     for (const auto& o : configOptions())
       if (o.key == key) option = &o;
-    if (!option)
-      return Status::invalidInput(source + ": unknown option '" + key +
-                                  "' (rotpatch config --print lists them)");
+    if (!option) {
+      std::vector<std::string> keys;
+      for (const auto& o : configOptions()) keys.push_back(o.key);
+      return Status::invalidInput(source + ": unknown option '" + key + "'" + didYouMean(key, keys) +
+                                  "; rotpatch config --print lists them");
+    }
     const std::string problem = option->set(config, value);
     if (!problem.empty()) return Status::invalidInput(source + ": " + key + ": " + problem);
   }

@@ -82,8 +82,10 @@ gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
   cli/cad_input_cli_test.cpp
+  cli/cli_common_test.cpp
   cli/cmd_export_test.cpp
   cli/config_cli_test.cpp
+  cli/conventions_cli_test.cpp
   cli/fabricate_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
@@ -94,7 +96,8 @@ add_executable(cli_tests
   cli/segment_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
-  rotpatch::occt nlohmann_json::nlohmann_json rotpatch_test_support)
+  rotpatch::occt nlohmann_json::nlohmann_json rotpatch_cli_config rotpatch::version
+  rotpatch_test_support)
 target_compile_definitions(cli_tests PRIVATE ROTPATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
