@@ -191,7 +191,9 @@ Result<exporters::SweepTable> collect(const std::string& dir,
     const std::string runDir = dir + "/runs/" + row.id;
     const auto code = exitCodes.find(row.id);
     std::ifstream rep(runDir + "/report.json");
-    if (code != exitCodes.end() && code->second != 0) {
+    // Exit code 1 is a run that is done but short of a stated target: its files are there.
+    const bool shortOfTarget = code != exitCodes.end() && code->second == 1;
+    if (code != exitCodes.end() && code->second != 0 && !shortOfTarget) {
       row.status = "exit " + std::to_string(code->second) + ": " + lastLine(runDir + ".log");
     } else if (!rep) {
       row.status = "missing (no " + runDir + "/report.json)";
@@ -209,7 +211,7 @@ Result<exporters::SweepTable> collect(const std::string& dir,
         row.maxKinkDeg = r.at("max_kink_deg");
         row.seconds = r.at("t_seconds");
         row.ok = true;
-        row.status = "ok";
+        row.status = shortOfTarget ? "done, short of a stated target (exit 1)" : "ok";
       } catch (const json::exception&) {
         row.status = "unreadable report.json";
       }
