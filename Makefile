@@ -2,12 +2,15 @@
 #   make demo   install missing Debian packages, build Release, run the main job on a built-in example
 #   make test   the same set-up, then every test (ctest --no-tests=error)
 #   make bench  the same set-up, then the benchmarks in bench/
+#   make install PREFIX=/opt/rotpatch   build, then install the CLI, libraries, headers and
+#               the CMake package (find_package(rotpatch)) under PREFIX (default /usr/local)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 ROTPATCH := $(BUILD_DIR)/cli/rotpatch
+PREFIX ?= /usr/local
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench install clean
 
 all: build
 
@@ -28,6 +31,9 @@ test: build
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
+
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 clean:
 	@rm -rf $(BUILD_DIR) out

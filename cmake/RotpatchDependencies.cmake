@@ -20,6 +20,7 @@ target_link_libraries(rotpatch_occt INTERFACE TKernel TKMath TKG2d TKG3d TKGeomB
   TKLCAF TKCAF TKXCAF TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKXDESTEP
   TKIGES TKXDEIGES)
 add_library(rotpatch::occt ALIAS rotpatch_occt)
+set_target_properties(rotpatch_occt PROPERTIES EXPORT_NAME occt)
 
 # cairo draws the pictures (PNG and SVG) of exporters/picture.cpp.
 find_package(PkgConfig REQUIRED)

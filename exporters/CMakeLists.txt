@@ -24,7 +24,9 @@ add_library(rotpatch_exporters
   ${ROTPATCH_GENERATED_DIR}/three_license.cpp
 )
 add_library(rotpatch::exporters ALIAS rotpatch_exporters)
-target_include_directories(rotpatch_exporters PUBLIC ${PROJECT_SOURCE_DIR})
+set_target_properties(rotpatch_exporters PROPERTIES EXPORT_NAME exporters)
+target_include_directories(rotpatch_exporters PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${ROTPATCH_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rotpatch_exporters
   PUBLIC rotpatch::fabrication rotpatch::geometry
   PRIVATE rotpatch::occt Libnest2D::libnest2d nlohmann_json::nlohmann_json PkgConfig::CAIRO)

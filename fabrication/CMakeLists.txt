@@ -13,6 +13,7 @@ add_library(rotpatch_fabrication
   verify.cpp
 )
 add_library(rotpatch::fabrication ALIAS rotpatch_fabrication)
+set_target_properties(rotpatch_fabrication PROPERTIES EXPORT_NAME fabrication)
 target_link_libraries(rotpatch_fabrication
   PUBLIC rotpatch::geometry
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

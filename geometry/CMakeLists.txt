@@ -9,7 +9,9 @@ function(rotpatch_geometry_stage stage)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(rotpatch_${stage} ${ARG_SOURCES})
   add_library(rotpatch::${stage} ALIAS rotpatch_${stage})
-  target_include_directories(rotpatch_${stage} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(rotpatch_${stage} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${ROTPATCH_INSTALL_INCLUDEDIR}>)
+  set_target_properties(rotpatch_${stage} PROPERTIES EXPORT_NAME ${stage})
   target_link_libraries(rotpatch_${stage} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   rotpatch_warnings(rotpatch_${stage})
 endfunction()
@@ -25,6 +27,7 @@ add_subdirectory(pipeline)
 
 add_library(rotpatch_geometry INTERFACE)
 add_library(rotpatch::geometry ALIAS rotpatch_geometry)
+set_target_properties(rotpatch_geometry PROPERTIES EXPORT_NAME geometry)
 target_link_libraries(rotpatch_geometry INTERFACE rotpatch::core rotpatch::model rotpatch::input
   rotpatch::fitting rotpatch::segmentation rotpatch::optimisation rotpatch::meshing
   rotpatch::pipeline)

@@ -6,6 +6,7 @@ add_library(rotpatch_cad_input
   load_surface.cpp
 )
 add_library(rotpatch::cad_input ALIAS rotpatch_cad_input)
+set_target_properties(rotpatch_cad_input PROPERTIES EXPORT_NAME cad_input)
 target_link_libraries(rotpatch_cad_input
   PUBLIC rotpatch::input
   PRIVATE rotpatch::occt)
