@@ -5,6 +5,8 @@
 #   make test-quick  the tests labelled quick (ctest -L quick; under a minute)
 #   make test-asan   a separate build (BUILD_DIR_ASAN) with ASan and UBSan, then the quick tests
 #   make fuzz        clang and libFuzzer, then each fuzz target for FUZZ_SECONDS (default 60)
+#   make install PREFIX=/opt/rotpatch   build, then install the CLI, libraries, headers and
+#               the CMake package (find_package(rotpatch)) under PREFIX (default /usr/local)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
@@ -12,8 +14,9 @@ ROTPATCH := $(BUILD_DIR)/cli/rotpatch
 BUILD_DIR_ASAN ?= build-asan
 FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+PREFIX ?= /usr/local
 
-.PHONY: all deps configure build demo test test-quick test-asan fuzz bench clean
+.PHONY: all deps configure build demo test test-quick test-asan fuzz bench install clean
 
 all: build
 
@@ -54,6 +57,9 @@ fuzz:
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
+
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 clean:
 	@rm -rf $(BUILD_DIR) $(BUILD_DIR_ASAN) build-fuzz out

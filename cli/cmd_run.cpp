@@ -167,6 +167,7 @@ int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineRe
   const std::string unit = cfg.fabrication.units == "mm" ? "input units" : cfg.fabrication.units;
   const std::string tolerance = toleranceLine(o, stats, diagonal, unit);
   if (!stats.toleranceMet) warn(tolerance + "; kept the closest result");
+  flushWarnings();
   if (!globalOptions().quiet) {
     std::ostringstream s;
     s.precision(4);
@@ -182,7 +183,9 @@ int finishRun(const RunOpts& o, const RunConfig& cfg, const geometry::PipelineRe
     std::cerr << s.str() << std::endl;
   }
   if (cfg.fabricate) printExportReport(o.out + "/fab", exported);
-  return stats.toleranceMet ? kExitOk : kExitFailure;
+  // Exit 1: short of the tolerance; without one, a patch stayed above eps_s.
+  const bool missed = stats.tolerance > 0 ? !stats.toleranceMet : !res.layout.converged;
+  return missed ? kExitFailure : kExitOk;
 }
 
 /// The input's bounding-box diagonal in its own unit.
@@ -196,6 +199,7 @@ int runCommand(const RunOpts& o) {
   auto resolved = o.flags.resolve();
   if (!resolved) return reportFailure(resolved.status());
   RunConfig cfg = resolved.value();
+  if (globalOptions().threads >= 0) cfg.pipeline.threads = globalOptions().threads;
   StderrProgress progress(globalOptions().quiet);
   installInterruptHandler();
   StagedDirectory staged(o.out);

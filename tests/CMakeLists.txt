@@ -83,8 +83,10 @@ gtest_discover_tests(exporters_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_tests
   cli/cad_input_cli_test.cpp
+  cli/cli_common_test.cpp
   cli/cmd_export_test.cpp
   cli/config_cli_test.cpp
+  cli/conventions_cli_test.cpp
   cli/fabricate_cli_test.cpp
   cli/fit_cli_test.cpp
   cli/input_rejection_test.cpp
@@ -95,7 +97,8 @@ add_executable(cli_tests
   cli/segment_cli_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE rotpatch::geometry rotpatch::fabrication rotpatch::examples
-  rotpatch::occt nlohmann_json::nlohmann_json rotpatch_test_support)
+  rotpatch::occt nlohmann_json::nlohmann_json rotpatch_cli_config rotpatch::version
+  rotpatch_test_support)
 target_compile_definitions(cli_tests PRIVATE ROTPATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests rotpatch)
 rotpatch_warnings(cli_tests)
@@ -114,6 +117,13 @@ add_test(NAME Architecture.IncludesFlowOneWay
 add_test(NAME Architecture.ModuleMapListsEveryHeader
   COMMAND ${ROTPATCH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_map.py
     ${PROJECT_SOURCE_DIR})
+
+# The installed CMake package: cmake --install into a temporary prefix, then a consumer project
+# with find_package(rotpatch) built and run (tests/package/check_package.sh).
+add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPackage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.sh ${PROJECT_BINARY_DIR}
+    ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS package)
 
 # Labels quick / slow and scheduling of the discovered tests, applied after discovery.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
