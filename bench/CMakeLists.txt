@@ -18,3 +18,7 @@ rotpatch_warnings(bench_segment)
 add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE rotpatch::exporters rotpatch::fabrication rotpatch::examples)
 rotpatch_warnings(bench_export)
+
+# `make bench` builds this target: every benchmark, and no test.
+add_custom_target(rotpatch_bench)
+add_dependencies(rotpatch_bench bench_run bench_fabrication bench_fit bench_segment bench_export)
