@@ -22,3 +22,8 @@ rotpatch_warnings(bench_export)
 # `make bench` builds this target: every benchmark, and no test.
 add_custom_target(rotpatch_bench)
 add_dependencies(rotpatch_bench bench_run bench_fabrication bench_fit bench_segment bench_export)
+
+add_executable(bench_scaling bench_scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE rotpatch::geometry rotpatch::examples)
+rotpatch_warnings(bench_scaling)
+add_dependencies(rotpatch_bench bench_scaling)

@@ -4,6 +4,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <memory>
 
 namespace rotpatch::geometry {
 
@@ -72,26 +73,24 @@ class ThirdOrderRows {
   std::vector<std::pair<int, double>> cur_;
 };
 
-FreeSystem freeSystem(const std::vector<std::vector<int>>& neighbours,
-                      const std::vector<bool>& free, const MatX3& X) {
-  const int n = static_cast<int>(X.rows());
+// Builds the system of the vertices `unknowns` (ascending) with `index` (size #V, -1 outside)
+// as scratch: set here, reset to -1 before returning; rows as scratch for the rows of L^3.
+FreeSystem freeSystem(ThirdOrderRows& rows, const std::vector<int>& unknowns,
+                      std::vector<int>& index, const MatX3& X) {
   FreeSystem s;
-  s.freeIndex.assign(n, -1);
-  for (int v = 0; v < n; ++v)
-    if (free[v]) s.freeIndex[v] = s.nf++;
-  ThirdOrderRows rows(neighbours);
+  s.nf = static_cast<int>(unknowns.size());
+  for (int r = 0; r < s.nf; ++r) index[unknowns[r]] = r;
   std::vector<Eigen::Triplet<double>> ta;
   s.b = Eigen::MatrixXd::Zero(s.nf, 3);
-  for (int v = 0; v < n; ++v) {
-    if (!free[v]) continue;
-    const int r = s.freeIndex[v];
-    for (auto [c, value] : rows.row(v)) {
-      if (free[c])
-        ta.emplace_back(r, s.freeIndex[c], value);
+  for (int r = 0; r < s.nf; ++r) {
+    for (auto [c, value] : rows.row(unknowns[r])) {
+      if (index[c] >= 0)
+        ta.emplace_back(r, index[c], value);
       else
         s.b.row(r) -= value * X.row(c);
     }
   }
+  for (int v : unknowns) index[v] = -1;
   s.A = SpMat(s.nf, s.nf);
   s.A.setFromTriplets(ta.begin(), ta.end());
   s.A.makeCompressed();
@@ -106,9 +105,8 @@ double largestDiagonal(const SpMat& M) {
   return scale;
 }
 
-// Solves the free rows of L^3 X = 0 (system s) into X.
-Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) {
-  const int n = static_cast<int>(X.rows());
+// Solves the rows of L^3 X = 0 of the vertices `unknowns` (system s) into X.
+Status solvePlain(const FreeSystem& s, const std::vector<int>& unknowns, MatX3& X) {
   const int nf = s.nf;
   if (nf == 0) return Status::ok();
   const SpMat& A = s.A;
@@ -130,8 +128,7 @@ Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) 
     // Singular (a free region reaching too far along an open boundary): the least-squares
     // solution closest to the current positions.
     Eigen::MatrixXd x0(nf, 3);
-    for (int v = 0; v < n; ++v)
-      if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
+    for (int r = 0; r < nf; ++r) x0.row(r) = X.row(unknowns[r]);
     SpMat AtA = A.transpose() * A;
     const double mu = 1e-10 * std::max(largestDiagonal(AtA), 1e-300);
     SpMat I(nf, nf);
@@ -144,44 +141,58 @@ Status solvePlain(const FreeSystem& s, const std::vector<bool>& free, MatX3& X) 
     if (!sol.allFinite())
       return Status::notConverged("third-order smoothing: the linear system could not be solved");
   }
-  for (int v = 0; v < n; ++v)
-    if (free[v]) X.row(v) = sol.row(s.freeIndex[v]);
+  for (int r = 0; r < nf; ++r) X.row(unknowns[r]) = sol.row(r);
   return Status::ok();
+}
+
+std::vector<int> freeList(const std::vector<bool>& free) {
+  std::vector<int> list;
+  for (int v = 0; v < static_cast<int>(free.size()); ++v)
+    if (free[v]) list.push_back(v);
+  return list;
 }
 
 }  // namespace
 
-Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
-                        const std::vector<bool>& free, MatX3& X) {
-  const int n = static_cast<int>(X.rows());
-  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
-                  "one neighbour list and one flag per vertex");
-  return solvePlain(freeSystem(neighbours, free, X), free, X);
-}
+struct ThirdOrderSmoother::Scratch {
+  explicit Scratch(const std::vector<std::vector<int>>& neighbours)
+      : rows(neighbours), index(neighbours.size(), -1) {}
+  ThirdOrderRows rows;
+  std::vector<int> index;
+};
 
-Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
-                        const std::vector<bool>& free, MatX3& X,
-                        const SmoothingCloseness& closeness) {
-  if (!(closeness.lambda > 0) || !closeness.closest || closeness.rounds < 1)
-    return smoothThirdOrder(neighbours, free, X);
+ThirdOrderSmoother::ThirdOrderSmoother(const std::vector<std::vector<int>>& neighbours,
+                                       SmoothingCloseness closeness)
+    : neighbours_(neighbours),
+      closeness_(std::move(closeness)),
+      scratch_(std::make_unique<Scratch>(neighbours)) {}
+
+ThirdOrderSmoother::~ThirdOrderSmoother() = default;
+
+Status ThirdOrderSmoother::solve(const std::vector<int>& unknowns, MatX3& X) {
   const int n = static_cast<int>(X.rows());
-  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
-                  "one neighbour list and one flag per vertex");
+  ROTPATCH_ASSERT(static_cast<int>(neighbours_.size()) == n, "one neighbour list per vertex");
+  ROTPATCH_ASSERT(std::is_sorted(unknowns.begin(), unknowns.end()) &&
+                      std::adjacent_find(unknowns.begin(), unknowns.end()) == unknowns.end() &&
+                      (unknowns.empty() || (unknowns.front() >= 0 && unknowns.back() < n)),
+                  "the unknowns are distinct vertices in ascending order");
+  const FreeSystem s = freeSystem(scratch_->rows, unknowns, scratch_->index, X);
+  if (s.nf == 0) return Status::ok();
+  const SmoothingCloseness& closeness = closeness_;
+  if (!(closeness.lambda > 0) || !closeness.closest || closeness.rounds < 1)
+    return solvePlain(s, unknowns, X);
   // The plain solution x0 first (accurate: LU on L^3 itself), then the displacement d from it:
   // min |A d|^2 + lambda |x0 + d - c|^2, i.e. (A^T A + lambda I) d = lambda (c - x0), whose
   // right-hand side is as small as the pull, so the squared condition of the normal equations
   // costs no accuracy where the design and the plain fill agree.
   // b depends on the fixed vertices only, so the plain solve leaves the system as it is.
-  const FreeSystem s = freeSystem(neighbours, free, X);
-  if (s.nf == 0) return Status::ok();
-  ROTPATCH_RETURN_IF_ERROR(solvePlain(s, free, X));
+  ROTPATCH_RETURN_IF_ERROR(solvePlain(s, unknowns, X));
   const bool pullBoundary =
       !closeness.onBoundary.empty() && closeness.closestOnBoundary && closeness.boundaryLambda > 0;
   auto onBoundary = [&](int v) { return pullBoundary && closeness.onBoundary[v] != 0; };
   Eigen::VectorXd lambda(s.nf);
-  for (int v = 0; v < n; ++v)
-    if (free[v])
-      lambda[s.freeIndex[v]] = onBoundary(v) ? closeness.boundaryLambda : closeness.lambda;
+  for (int r = 0; r < s.nf; ++r)
+    lambda[r] = onBoundary(unknowns[r]) ? closeness.boundaryLambda : closeness.lambda;
   SpMat W(s.nf, s.nf);
   {
     std::vector<Eigen::Triplet<double>> diag;
@@ -193,21 +204,35 @@ Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
   if (ldlt.info() != Eigen::Success)
     return Status::notConverged("third-order smoothing: the linear system could not be solved");
   Eigen::MatrixXd x0(s.nf, 3), c(s.nf, 3);
-  for (int v = 0; v < n; ++v)
-    if (free[v]) x0.row(s.freeIndex[v]) = X.row(v);
+  for (int r = 0; r < s.nf; ++r) x0.row(r) = X.row(unknowns[r]);
   for (int round = 0; round < closeness.rounds; ++round) {
-    for (int v = 0; v < n; ++v)
-      if (free[v])
-        c.row(s.freeIndex[v]) =
-            (onBoundary(v) ? closeness.closestOnBoundary : closeness.closest)(X.row(v).transpose())
-                .transpose();
+    for (int r = 0; r < s.nf; ++r) {
+      const int v = unknowns[r];
+      c.row(r) =
+          (onBoundary(v) ? closeness.closestOnBoundary : closeness.closest)(X.row(v).transpose())
+              .transpose();
+    }
     const Eigen::MatrixXd d = ldlt.solve(lambda.asDiagonal() * (c - x0));
     if (ldlt.info() != Eigen::Success || !d.allFinite())
       return Status::notConverged("third-order smoothing: the linear system could not be solved");
-    for (int v = 0; v < n; ++v)
-      if (free[v]) X.row(v) = x0.row(s.freeIndex[v]) + d.row(s.freeIndex[v]);
+    for (int r = 0; r < s.nf; ++r) X.row(unknowns[r]) = x0.row(r) + d.row(r);
   }
   return Status::ok();
+}
+
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X) {
+  return smoothThirdOrder(neighbours, free, X, SmoothingCloseness{});
+}
+
+Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
+                        const std::vector<bool>& free, MatX3& X,
+                        const SmoothingCloseness& closeness) {
+  const int n = static_cast<int>(X.rows());
+  ROTPATCH_ASSERT(static_cast<int>(neighbours.size()) == n && static_cast<int>(free.size()) == n,
+                  "one neighbour list and one flag per vertex");
+  ThirdOrderSmoother smoother(neighbours, closeness);
+  return smoother.solve(freeList(free), X);
 }
 
 }  // namespace rotpatch::geometry

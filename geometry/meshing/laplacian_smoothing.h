@@ -4,6 +4,7 @@
 // stay fixed, in one sparse linear solve.
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "geometry/core/mesh.h"
@@ -42,6 +43,29 @@ struct SmoothingCloseness {
 Status smoothThirdOrder(const std::vector<std::vector<int>>& neighbours,
                         const std::vector<bool>& free, MatX3& X,
                         const SmoothingCloseness& closeness);
+
+/// Repeated smoothing solves on one mesh (the growth rounds of the post-processing): each solve
+/// is smoothThirdOrder with the given vertices free and every other vertex fixed, at a cost in
+/// proportion to the vertices solved for, not to the mesh (the scratch space of the rows of L^3
+/// is kept). The same free set gives the same bits as smoothThirdOrder.
+class ThirdOrderSmoother {
+ public:
+  /// neighbours: as for smoothThirdOrder; kept by reference, so it must outlive the smoother.
+  explicit ThirdOrderSmoother(const std::vector<std::vector<int>>& neighbours,
+                              SmoothingCloseness closeness = {});
+  ~ThirdOrderSmoother();
+  ThirdOrderSmoother(const ThirdOrderSmoother&) = delete;
+  ThirdOrderSmoother& operator=(const ThirdOrderSmoother&) = delete;
+  /// Solves for the rows of X of `unknowns` (distinct vertex indices in ascending order), the
+  /// other rows fixed; fails as smoothThirdOrder does.
+  Status solve(const std::vector<int>& unknowns, MatX3& X);
+
+ private:
+  struct Scratch;
+  const std::vector<std::vector<int>>& neighbours_;
+  SmoothingCloseness closeness_;
+  std::unique_ptr<Scratch> scratch_;
+};
 
 /// The umbrella vector mean(neighbours) - x_v of one vertex.
 Vec3 umbrella(const std::vector<std::vector<int>>& neighbours, const MatX3& X, int v);

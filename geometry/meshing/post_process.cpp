@@ -365,6 +365,71 @@ SmoothingCloseness smoothingCloseness(const PatchAssembly& as, const PostProcess
   return closeness;
 }
 
+// The bookkeeping of the growth rounds (Steps 3-4): the free vertices in ascending order, the
+// window of a round (the free vertices within `window` rings of those it freed, through the free
+// region: beyond it the new constraint's effect on the smoothing has decayed, see
+// PostProcessOptions::solveWindow), and the vertices whose test a round's solve can change.
+class GrowthRounds {
+ public:
+  GrowthRounds(const Merged& m, const std::vector<char>& free, int window)
+      : m_(m), free_(free), window_(window), depth_(m.numVertices(), -1),
+        mark_(m.numVertices(), 0) {}
+
+  bool windowed() const { return window_ > 0; }
+
+  std::vector<int> freeVertices() const {
+    std::vector<int> list;
+    for (int v = 0; v < m_.numVertices(); ++v)
+      if (free_[v]) list.push_back(v);
+    return list;
+  }
+
+  /// The free vertices within window_ rings of `seeds` (free), walking through free vertices.
+  std::vector<int> window(const std::vector<int>& seeds) {
+    std::vector<int> out;
+    for (int v : seeds)
+      if (free_[v] && depth_[v] < 0) {
+        depth_[v] = 0;
+        out.push_back(v);
+      }
+    for (size_t k = 0; k < out.size(); ++k) {
+      const int v = out[k];
+      if (depth_[v] >= window_) continue;
+      for (int w : m_.ring[v])
+        if (free_[w] && depth_[w] < 0) {
+          depth_[w] = depth_[v] + 1;
+          out.push_back(w);
+        }
+    }
+    for (int v : out) depth_[v] = -1;
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  /// The vertices that share a face with one of `moved`: those whose delta_s test reads a
+  /// moved position (SmoothnessTest reads the umbrella and the faces around a vertex).
+  std::vector<int> touching(const std::vector<int>& moved) {
+    std::vector<int> out;
+    for (int v : moved)
+      for (int f : m_.vertexFaces[v])
+        for (int w : m_.qm.faces[f])
+          if (!mark_[w]) {
+            mark_[w] = 1;
+            out.push_back(w);
+          }
+    for (int v : out) mark_[v] = 0;
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  const Merged& m_;
+  const std::vector<char>& free_;
+  int window_;
+  std::vector<int> depth_;
+  std::vector<char> mark_;
+};
+
 }  // namespace
 
 Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
@@ -403,29 +468,63 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
         if (mayFree(w)) init.push_back(w);
     for (int v : init) setFree(v);
   }
-  const SmoothingCloseness closeness = smoothingCloseness(as, options, qm);
-  std::vector<bool> freeFlags(nv);
+  ThirdOrderSmoother smoother(m.umbrellaNb, smoothingCloseness(as, options, qm));
+  GrowthRounds rounds(m, qm.vertexFree, options.solveWindow);
+  auto nextToFree = [&](int v) {
+    for (int w : m.ring[v])
+      if (qm.vertexFree[w]) return true;
+    return false;
+  };
+  // The fixed vertices next to the free region that fail delta_s, among `candidates`.
+  auto failing = [&](const std::vector<int>& candidates) {
+    std::vector<int> grow;
+    for (int v : candidates)
+      if (!qm.vertexFree[v] && mayFree(v) && nextToFree(v) && smoothness.fails(v))
+        grow.push_back(v);
+    return grow;
+  };
+  std::vector<int> allVertices(nv);
+  std::iota(allVertices.begin(), allVertices.end(), 0);
   // Steps 2-4: smooth the free vertices, free the fixed neighbours that fail delta_s, repeat.
+  // A round after the first solves only near the vertices it freed (GrowthRounds) and tests
+  // only the vertices next to those it moved; once no vertex fails, the whole free region is
+  // solved and every vertex tested again, so the result is the full solve of the final region.
   const int maxIterations = growthRounds(options.maxIterations, static_cast<int>(qm.faces.size()));
+  std::vector<int> freed;
   for (int it = 0;; ++it) {
     options.progress.report(std::min(1.0, static_cast<double>(it) / std::max(1, maxIterations)));
     ROTPATCH_RETURN_IF_ERROR(options.progress.check());
-    for (int v = 0; v < nv; ++v) freeFlags[v] = qm.vertexFree[v] != 0;
-    ROTPATCH_RETURN_IF_ERROR(smoothThirdOrder(m.umbrellaNb, freeFlags, qm.vertices, closeness));
-    qm.iterations = it;
+    bool whole = it == 0 || !rounds.windowed();
     std::vector<int> grow;
-    for (int v = 0; v < nv; ++v) {
-      if (qm.vertexFree[v] || !mayFree(v)) continue;
-      bool nextToFree = false;
-      for (int w : m.ring[v]) nextToFree |= qm.vertexFree[w] != 0;
-      if (nextToFree && smoothness.fails(v)) grow.push_back(v);
+    if (whole) {
+      ROTPATCH_RETURN_IF_ERROR(smoother.solve(rounds.freeVertices(), qm.vertices));
+      grow = failing(allVertices);
+    } else {
+      const std::vector<int> window = rounds.window(freed);
+      ROTPATCH_RETURN_IF_ERROR(smoother.solve(window, qm.vertices));
+      grow = failing(rounds.touching(window));
+      if (grow.empty()) {
+        whole = true;
+        ROTPATCH_RETURN_IF_ERROR(smoother.solve(rounds.freeVertices(), qm.vertices));
+        grow = failing(allVertices);
+      }
     }
+    qm.iterations = it;
     if (grow.empty()) {
       qm.converged = true;
       break;
     }
-    if (it >= maxIterations) break;
-    for (int v : grow) setFree(v);
+    if (it >= maxIterations) {
+      if (!whole) ROTPATCH_RETURN_IF_ERROR(smoother.solve(rounds.freeVertices(), qm.vertices));
+      break;
+    }
+    freed.clear();
+    for (int v : grow) {
+      const int w = mirrorVertex.empty() ? -1 : mirrorVertex[v];
+      if (!qm.vertexFree[v]) freed.push_back(v);
+      if (w >= 0 && !qm.vertexFree[w] && mayFree(w)) freed.push_back(w);
+      setFree(v);
+    }
   }
   qm.faceFixed.assign(qm.faces.size(), 1);
   for (size_t f = 0; f < qm.faces.size(); ++f)

@@ -62,6 +62,16 @@ struct PostProcessOptions {
   std::function<Vec3(const Vec3&)> closest;
   /// Closest-point updates per smoothing solve.
   int closenessRounds = 3;
+  /// Rings of the local solves of the growth rounds (an addition to the paper, for speed): a
+  /// round after the first solves only the free vertices within this many rings (through the
+  /// free region) of those it freed, the others kept, and tests only the vertices next to those
+  /// it moved; when no vertex fails, the whole free region is solved and every vertex tested,
+  /// and the growth goes on if one fails. The smoothing's response to a newly freed vertex
+  /// decays over about k_c (12 rings at the default closeness, SmoothingCloseness), so the local
+  /// solve changes the test of a vertex only at the margin (see docs/design.md, meshing); the
+  /// mesh returned is the full solve of its final region. 0: the whole region every round (the
+  /// paper's procedure), whose cost grows with the region times the rounds.
+  int solveWindow = 24;
   /// Reports the growth rounds; once cancelled, postProcess returns Status::interrupted after
   /// the current smoothing solve.
   ProgressRange progress;
