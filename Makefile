@@ -1,7 +1,9 @@
 # rotpatch: the two commands of the README, plus bench.
 #   make demo   install missing Debian packages, build Release, run the main job on a built-in example
-#   make test   the same set-up, then every test (ctest --no-tests=error)
-#   make bench  the same set-up, then the benchmarks in bench/
+#               (builds only the rotpatch executable and the libraries it links)
+#   make test   the same set-up, build everything (tests, benchmarks), then every test
+#               (ctest --no-tests=error)
+#   make bench  the same set-up, build the benchmarks, then run those in bench/
 #   make test-quick  the tests labelled quick (ctest -L quick; under a minute)
 #   make test-asan   a separate build (BUILD_DIR_ASAN) with ASan and UBSan, then the quick tests
 #   make fuzz        clang and libFuzzer, then each fuzz target for FUZZ_SECONDS (default 60)
@@ -16,7 +18,7 @@ FUZZ_SECONDS ?= 60
 CCACHE_LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 PREFIX ?= /usr/local
 
-.PHONY: all deps configure build demo test test-quick test-asan fuzz bench install clean
+.PHONY: all deps configure build build-demo build-bench demo test test-quick test-asan fuzz bench install clean
 
 all: build
 
@@ -29,7 +31,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# Only what the demo runs: the rotpatch executable (and through it its libraries).
+build-demo: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target rotpatch
+
+build-bench: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target rotpatch_bench
+
+demo: build-demo
 	@bash scripts/demo.sh $(ROTPATCH) out/demo
 
 test: build
@@ -55,7 +64,7 @@ fuzz:
 	@bash scripts/install_deps.sh --fuzz
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/fuzz.sh
 
-bench: build
+bench: build-bench
 	@bash scripts/bench.sh $(BUILD_DIR)
 
 install: build
