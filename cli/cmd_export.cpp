@@ -34,6 +34,7 @@ void registerExport(CLI::App& app) {
     }
     warnUnplaced(report.value());
     printExportReport(o->dir, report.value());
+    exitCode() = warnChecks(report.value());
   });
 }
 

@@ -7,6 +7,16 @@
 
 namespace rotpatch::cli {
 
+namespace {
+
+std::string fmtMm(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f mm", x);
+  return buf;
+}
+
+}  // namespace
+
 void addExportFlags(CLI::App* cmd, ExportFlags& f) {
   cmd->add_flag("--step", f.step, "Write the STEP files (step/<class>.step, assembly.step)");
   cmd->add_flag("--dxf", f.dxf,
@@ -65,6 +75,22 @@ void warnUnplaced(const exporters::ExportReport& report) {
   if (u.size() > 5) ids += ", ...";
   warn(std::to_string(u.size()) + " panel(s) larger than a sheet, not nested (" + ids +
        "); listed in schedule.md");
+}
+
+int warnChecks(const exporters::ExportReport& report) {
+  const auto& c = report.checks;
+  if (c.clashesChecked && !c.clashes.empty()) {
+    const auto& p = c.clashes.front();
+    warn(std::to_string(c.clashes.size()) + " pair(s) of parts overlap by more than " +
+         fmtMm(c.contactToleranceMm) + " (first: " + p.a + " and " + p.b + ", " +
+         fmtMm(p.depthMm) + "); listed in checks.json");
+  }
+  if (c.failures.empty()) return kExitOk;
+  const auto& f = c.failures.front();
+  warn(std::to_string(c.failedParts()) + " part(s) of " + std::to_string(c.failures.size()) +
+       " class(es) could not be built and are missing from the STEP files (first: " + f.classId +
+       ": " + f.reason + "); the rest is written, all listed in checks.json and schedule.md");
+  return kExitFailure;
 }
 
 void printExportReport(const std::string& dir, const exporters::ExportReport& r) {

@@ -35,6 +35,11 @@ Result<exporters::ExportOptions> exportOptionsFromFlags(const ExportFlags& flags
 /// Warns (one line) about the panels larger than a sheet, if any.
 void warnUnplaced(const exporters::ExportReport& report);
 
+/// Warns (one line each) about parts that could not be built and about clashes, and returns the
+/// exit code of the export: kExitFailure (1, done short of the target) when parts are missing,
+/// else kExitOk.
+int warnChecks(const exporters::ExportReport& report);
+
 /// Prints the summary of an export (files, classes, sheets, yield, times) on stdout.
 void printExportReport(const std::string& dir, const exporters::ExportReport& report);
 

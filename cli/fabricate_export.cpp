@@ -54,7 +54,7 @@ int runFabricateExport(const std::string& runDir, const FabricateExportFlags& f)
   if (!report) return reportFailure(report.status());
   warnUnplaced(report.value());
   printExportReport(fab, report.value());
-  return kExitOk;
+  return warnChecks(report.value());
 }
 
 }  // namespace rotpatch::cli

@@ -4,13 +4,16 @@ find_package(Libnest2D REQUIRED)
 
 add_library(rotpatch_exporters
   class_colours.cpp
+  clash_check.cpp
   cutting_sheets.cpp
   dxf_writer.cpp
+  export_checks.cpp
   export_fabrication.cpp
   flat_pattern.cpp
   gltf_view.cpp
   html_report.cpp
   nesting.cpp
+  part_solids.cpp
   picture.cpp
   run_pictures.cpp
   schedule.cpp

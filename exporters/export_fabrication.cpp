@@ -2,8 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "exporters/class_colours.h"
 #include "exporters/step_parts.h"
@@ -48,6 +52,15 @@ class Staging {
     return makeDirectories(dir_);
   }
   std::string path(const std::string& rel) const { return (fs::path(dir_) / rel).string(); }
+  /// The status with every mention of the staging directory replaced by fabDir: messages name
+  /// the files where they were to go, never the staging path.
+  Status scrub(const Status& st) const {
+    if (st.isOk()) return st;
+    std::string m = st.message();
+    for (size_t at = m.find(dir_); at != std::string::npos; at = m.find(dir_, at))
+      m.replace(at, dir_.size(), fabDir_);
+    return Status(st.code(), m);
+  }
   /// Moves the staged files into fabDir: step/ and sheets/ replace the old directories when
   /// new ones were written.
   Status commit(const std::vector<std::string>& files) {
@@ -95,19 +108,59 @@ Status validateExportOptions(const ExportOptions& o) {
   return Status::ok();
 }
 
-Result<ExportReport> exportFabrication(const fabrication::FabricationModel& model,
-                                       const std::string& fabDir, const ExportOptions& options) {
-  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
-  if (!fs::is_directory(fabDir)) return Status::invalidInput(fabDir + ": not a directory");
+Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section) {
+  using fabrication::PartKind;
+  for (PartKind kind : {PartKind::kBeam, PartKind::kWeb}) {
+    double shortest = std::numeric_limits<double>::infinity();
+    int which = -1;
+    for (size_t i = 0; i < model.parts.size(); ++i) {
+      const auto& part = model.parts[i];
+      if (part.kind != kind || part.element < 0 ||
+          part.element >= static_cast<int>(model.members.size()))
+        continue;
+      const auto& m = model.members[part.element];
+      const Vec3 x = (m.ends[1] - m.ends[0]).normalized();
+      const double clear = (m.endCuts[1].point - m.endCuts[0].point).dot(x);
+      if (clear < shortest) {
+        shortest = clear;
+        which = static_cast<int>(i);
+      }
+    }
+    if (which < 0 || section.size() <= shortest) continue;
+    const double f = std::max(0.0, shortest) / section.size();
+    char buf[400];
+    if (section.shape == BeamSection::Shape::kCircular)
+      std::snprintf(buf, sizeof buf,
+                    "--beam-section: circle:%g does not fit the shortest %s (%s, %.0f mm between "
+                    "its end cuts); at most circle:%.0f fits",
+                    section.diameterMm, fabrication::partKindName(kind),
+                    model.parts[which].id.c_str(), shortest, std::floor(f * section.diameterMm));
+    else
+      std::snprintf(buf, sizeof buf,
+                    "--beam-section: rect:%gx%g does not fit the shortest %s (%s, %.0f mm between "
+                    "its end cuts); at most rect:%.0fx%.0f fits",
+                    section.widthMm, section.heightMm, fabrication::partKindName(kind),
+                    model.parts[which].id.c_str(), shortest, std::floor(f * section.widthMm),
+                    std::floor(f * section.heightMm));
+    return Status::invalidInput(buf);
+  }
+  return Status::ok();
+}
+
+namespace {
+
+/// Writes every output into the staging directory and commits it.
+Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
+                                  const ExportOptions& options, Staging& staging) {
   ExportReport report;
-  Staging staging(fabDir);
   ROTPATCH_RETURN_IF_ERROR(staging.create());
   const auto colours = classColours(model);
 
+  auto parts = stepParts(model, colours);
+  if (!parts) return parts.status();
+  std::vector<int> failedPrototypes;
   if (options.step) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto parts = stepParts(model, colours);
-    if (!parts) return parts.status();
     ROTPATCH_RETURN_IF_ERROR(makeDirectories(staging.path("step")));
     std::vector<std::string> paths;
     for (const auto& p : parts->prototypes) {
@@ -117,9 +170,23 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
     }
     auto tree = columnAssemblyTree(model, parts.value(), options.stepColumns, &report.stepColumns);
     if (!tree) return tree.status();
+    std::vector<StepFailure> failed;
     ROTPATCH_RETURN_IF_ERROR(writeStepFiles(parts->prototypes, paths, staging.path("assembly.step"),
                                             "rotpatch structure", tree.value(),
-                                            options.stepOptions));
+                                            options.stepOptions, &failed));
+    for (const StepFailure& f : failed) {
+      failedPrototypes.push_back(f.prototype);
+      const std::string rel = "step/" + fileName(parts->prototypes[f.prototype].name) + ".step";
+      report.files.erase(std::remove(report.files.begin(), report.files.end(), rel),
+                         report.files.end());
+      PartFailure pf;
+      pf.classId = f.name;
+      pf.reason = f.reason;
+      for (size_t i = 0; i < parts->instances.size(); ++i)
+        if (parts->instances[i].prototype == f.prototype)
+          pf.parts.push_back(model.parts[parts->instancePart[i]].id);
+      report.checks.failures.push_back(std::move(pf));
+    }
     report.files.push_back("assembly.step");
     report.stepPrototypes = static_cast<int>(parts->prototypes.size());
     report.stepInstances = static_cast<int>(parts->instances.size());
@@ -128,6 +195,10 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
         static_cast<long long>(fs::file_size(staging.path("assembly.step"), ec));
     report.stepSeconds = since(t0);
   }
+
+  if (options.clashes)
+    checkClashes(model, parts.value(), options.stepOptions, failedPrototypes, options.clash,
+                 report.checks);
 
   CuttingPlan plan;
   bool havePlan = false;
@@ -167,11 +238,13 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
   in.plan = havePlan ? &plan : nullptr;
   in.sheets = options.sheets;
   in.section = options.stepOptions.beamSection;
+  in.checks = &report.checks;
   report.totals = scheduleTotals(in);
   if (options.schedules) {
     const auto t0 = std::chrono::steady_clock::now();
     in.files = report.files;
-    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md"}) in.files.push_back(f);
+    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md", "checks.json"})
+      in.files.push_back(f);
     auto csv = scheduleCsvWithQuantities(in, fabrication::scheduleCsv(model));
     if (!csv) return csv.status();
     ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("schedule.csv"), csv.value()));
@@ -181,7 +254,22 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
       report.files.push_back(f);
     report.scheduleSeconds = since(t0);
   }
+  ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("checks.json"), checksJson(report.checks)));
+  report.files.push_back("checks.json");
   ROTPATCH_RETURN_IF_ERROR(staging.commit(report.files));
+  return report;
+}
+
+}  // namespace
+
+Result<ExportReport> exportFabrication(const fabrication::FabricationModel& model,
+                                       const std::string& fabDir, const ExportOptions& options) {
+  ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
+  if (!fs::is_directory(fabDir)) return Status::invalidInput(fabDir + ": not a directory");
+  ROTPATCH_RETURN_IF_ERROR(checkSectionFits(model, options.stepOptions.beamSection));
+  Staging staging(fabDir);
+  auto report = exportStaged(model, options, staging);
+  if (!report) return staging.scrub(report.status());
   return report;
 }
 
@@ -201,6 +289,7 @@ Result<ExportReport> fabricateAndExport(const std::string& input, const std::str
   if (!in) return in.status();
   auto model = fabrication::fabricate(in.value(), fabricationOptions);
   if (!model) return model.status();
+  ROTPATCH_RETURN_IF_ERROR(checkSectionFits(model.value(), exportOptions.stepOptions.beamSection));
   ROTPATCH_RETURN_IF_ERROR(fabrication::writeFabrication(outDir, model.value()));
   return exportFabrication(model.value(), outDir, exportOptions);
 }

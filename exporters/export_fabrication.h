@@ -2,13 +2,17 @@
 // `rotpatch export FABDIR` (issue 6, item 5): everything that leaves the office, from a
 // fabrication model. Writes FABDIR/step/<class>.step, FABDIR/assembly.step,
 // FABDIR/sheets/panels_<i>.dxf, FABDIR/sheets/beams.dxf, FABDIR/sheets/nodes.dxf,
-// FABDIR/assembly.glb and FABDIR/schedule.{csv,json,md}. All or nothing: outputs are written
-// into a staging directory and moved into place only when every one of them succeeded.
+// FABDIR/assembly.glb, FABDIR/schedule.{csv,json,md} and FABDIR/checks.json. Outputs are written
+// into a staging directory and moved into place only when every one of them succeeded; a part
+// whose solid cannot be built does not stop the export: it is listed in checks.json and the
+// schedules (ExportReport::checks) and the rest is written.
 
 #include <string>
 #include <vector>
 
+#include "exporters/clash_check.h"
 #include "exporters/cutting_sheets.h"
+#include "exporters/export_checks.h"
 #include "exporters/gltf_view.h"
 #include "exporters/schedule.h"
 #include "exporters/step_columns.h"
@@ -27,6 +31,8 @@ struct ExportOptions {
   CuttingSheetOptions sheets;     ///< --sheet, --spacing, --material, --thickness
   StepOptions stepOptions;        ///< --ap242, --beam-section, --panel-thickness
   StepColumnOptions stepColumns;  ///< assembly.step: parts nested in patch columns
+  bool clashes = true;            ///< the clash check (checks.json)
+  ClashOptions clash;
 };
 
 /// What was written and the figures of the run.
@@ -41,10 +47,19 @@ struct ExportReport {
   double dxfSeconds = 0.0;  ///< flat patterns, nesting and sheets
   double viewSeconds = 0.0;
   double scheduleSeconds = 0.0;
+  /// Parts that could not be built (left out, the rest written), clashes, edge gaps; also in
+  /// FABDIR/checks.json.
+  ExportChecks checks;
 };
 
 /// Checks the options (one line naming the option on failure, kInvalidInput).
 Status validateExportOptions(const ExportOptions& options);
+
+/// Checks the section against the model before anything is built: a section whose largest
+/// extent exceeds the clear length (between the end cuts) of the shortest beam or web is refused
+/// (kInvalidInput, one line naming --beam-section, the member and the largest section of the same
+/// proportions that fits).
+Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section);
 
 /// Writes the outputs of `model` into fabDir (which must exist). On failure nothing of this
 /// export is left in fabDir.

@@ -174,6 +174,13 @@ std::string scheduleJson(const ScheduleInput& in) {
       {"cut_length_m", t.cutLengthM},    {"sheets", t.sheets},
       {"sheet_yield", t.sheetYield},     {"max_development_error_mm", t.maxDevelopmentErrorMm}};
   j["unplaced_parts"] = t.unplacedParts;
+  if (in.checks) {
+    json failed = json::array();
+    for (const auto& f : in.checks->failures)
+      failed.push_back({{"class", f.classId}, {"parts", f.parts}, {"reason", f.reason}});
+    j["failed_parts"] = failed;
+    if (in.checks->clashesChecked) j["clashes"] = in.checks->clashes.size();
+  }
   j["sheet"] = {
       {"width_mm", in.sheets.nesting.sheetWidth}, {"height_mm", in.sheets.nesting.sheetHeight},
       {"spacing_mm", in.sheets.nesting.spacing},  {"margin_mm", in.sheets.nesting.margin},
@@ -269,6 +276,16 @@ std::string scheduleMarkdown(const ScheduleInput& in) {
       s << ".\n";
     }
   }
+  if (in.checks && !in.checks->failures.empty()) {
+    s << "\n## Parts not built\n\n" << in.checks->failedParts()
+      << " part(s) are missing from the STEP files (see checks.json):\n\n| class | parts | reason "
+         "|\n|---|---:|---|\n";
+    for (const auto& f : in.checks->failures)
+      s << "| " << f.classId << " | " << f.parts.size() << " | " << f.reason << " |\n";
+  }
+  if (in.checks && in.checks->clashesChecked)
+    s << "\n" << in.checks->clashes.size() << " pair(s) of parts overlap by more than "
+      << num(in.checks->contactToleranceMm, 2) << " mm (checks.json).\n";
   s << "\n## Classes\n\n| class | kind | count | key dimensions | quantity "
        "|\n|---|---|---:|---|---:|\n";
   for (size_t ci = 0; ci < model.classes.size(); ++ci) {

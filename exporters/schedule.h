@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "exporters/cutting_sheets.h"
+#include "exporters/export_checks.h"
 #include "exporters/step_writer.h"
 #include "fabrication/structure.h"
 
@@ -37,6 +38,7 @@ struct ScheduleInput {
   CuttingSheetOptions sheets;
   BeamSection section;
   std::vector<std::string> files;  ///< outputs, relative to FABDIR
+  const ExportChecks* checks = nullptr;  ///< failed parts, clashes, edge gaps (null: none run)
 };
 
 ScheduleTotals scheduleTotals(const ScheduleInput& in);

@@ -65,6 +65,7 @@
 #include <sstream>
 #include <thread>
 
+#include "exporters/part_solids.h"
 #include "exporters/step_assembly.h"
 #include "geometry/core/atomic_file.h"
 #include "geometry/model/rotational_patch.h"
@@ -302,62 +303,24 @@ TopoDS_Shape sewSolid(const std::vector<TopoDS_Shape>& faces, double scale) {
   return solid;
 }
 
-/// The section frame of a member: x from end 0 to end 1, z the frame's z made normal to x.
-void memberAxes(const StepPrototype& p, Vec3& x, Vec3& y, Vec3& z, double& L) {
-  const Vec3 a = p.beamEnds[0], b = p.beamEnds[1];
-  L = (b - a).norm();
-  if (!(L > kTol)) throw ShapeError{"a member of zero length"};
-  x = (b - a) / L;
-  z = p.beamFrame.col(2) - p.beamFrame.col(2).dot(x) * x;
-  if (z.norm() < 1e-9) z = x.unitOrthogonal();
-  z.normalize();
-  y = z.cross(x);
+/// Throws the status's message as a ShapeError (bad options: the part does not suit them).
+void throwIfError(const Status& st) {
+  if (!st) throw ShapeError{st.message(), st.code() == ErrorCode::kInvalidInput};
 }
 
 TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
   Vec3 x, y, z;
   double L;
-  memberAxes(p, x, y, z, L);
+  throwIfError(memberAxes(p, x, y, z, L));
   const Vec3 a = p.beamEnds[0];
   const BeamSection& sec = o.beamSection;
   Vec3 n[2];
-  for (int e = 0; e < 2; ++e) {
-    n[e] = p.beamCuts[e].normal;
-    if (!(n[e].norm() > 0.5)) throw ShapeError{"an end cut without a normal"};
-    n[e].normalize();
-    if (std::abs(n[e].dot(x)) < 1e-6) throw ShapeError{"an end cut parallel to the member"};
-  }
+  for (int e = 0; e < 2; ++e) n[e] = p.beamCuts[e].normal.normalized();
   if (sec.shape == BeamSection::Shape::kRectangular) {
     // The four edges of the prism cut by the two end planes: eight vertices, six planar faces.
-    const double hw = 0.5 * sec.widthMm, hh = 0.5 * sec.heightMm;
-    const Vec3 off[4] = {-hw * y - hh * z, hw * y - hh * z, hw * y + hh * z, -hw * y + hh * z};
-    Vec3 P[2][4];
-    for (int k = 0; k < 4; ++k) {
-      double s[2];
-      for (int e = 0; e < 2; ++e) {
-        const Vec3 q = a + off[k];
-        s[e] = (p.beamCuts[e].point - q).dot(n[e]) / x.dot(n[e]);
-        P[e][k] = q + s[e] * x;
-      }
-      if (!(s[1] - s[0] > kTol)) {
-        // The corners' lengths between the cuts are D - off_k . m (D on the centreline), linear
-        // in the section's size: the largest section of the same proportions that fits.
-        const double D = (p.beamCuts[1].point - a).dot(n[1]) / x.dot(n[1]) -
-                         (p.beamCuts[0].point - a).dot(n[0]) / x.dot(n[0]);
-        const Vec3 m = n[1] / x.dot(n[1]) - n[0] / x.dot(n[0]);
-        double worst = 0;
-        for (const Vec3& o : off) worst = std::max(worst, o.dot(m));
-        const double f = worst > 0 && D > 0 ? D / worst : 0.0;
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "the beam section %g x %g mm is too large for this member (%.0f mm long on "
-                      "its axis, its end cuts cross inside it); at most %.0f x %.0f mm fits, choose "
-                      "a smaller --beam-section",
-                      sec.widthMm, sec.heightMm, D, std::floor(f * sec.widthMm * 0.999),
-                      std::floor(f * sec.heightMm * 0.999));
-        throw ShapeError{buf, true};
-      }
-    }
+    auto prism = memberPrism(p, sectionOutline(sec), sec);
+    throwIfError(prism.status());
+    const auto& P = prism.value();
     std::vector<TopoDS_Shape> faces;
     faces.push_back(polygonFace({P[0][3], P[0][2], P[0][1], P[0][0]}));
     faces.push_back(polygonFace({P[1][0], P[1][1], P[1][2], P[1][3]}));
@@ -368,6 +331,7 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
     return sewSolid(faces, L + sec.size());
   }
   // Circular: a cylinder cut by the two planes (one boolean with both half-space boxes).
+  throwIfError(memberPrism(p, sectionOutline(sec), sec).status());
   const double E = std::max(L, 4.0 * sec.size());
   const Vec3 start = a - E * x;
   const double length = L + 2 * E;
@@ -391,109 +355,25 @@ TopoDS_Shape beamShape(const StepPrototype& p, const StepOptions& o) {
   return solid;
 }
 
-/// A convex polyhedron {x : n_k . (x - c) <= h}: per plane its face polygon (counter-clockwise
-/// seen from outside), empty for planes that touch it in less than a face. Throws ShapeError when
-/// it is unbounded or degenerate.
-std::vector<std::vector<Vec3>> convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals,
-                                                double h) {
-  const size_t P = normals.size();
-  const double eps = 1e-9 * h;
-  std::vector<Vec3> verts;
-  for (size_t i = 0; i < P; ++i)
-    for (size_t j = i + 1; j < P; ++j)
-      for (size_t k = j + 1; k < P; ++k) {
-        Mat3 A;
-        A.row(0) = normals[i];
-        A.row(1) = normals[j];
-        A.row(2) = normals[k];
-        if (std::abs(A.determinant()) < 1e-9) continue;
-        const Vec3 x = A.inverse() * Vec3(h, h, h);
-        bool inside = true;
-        for (size_t q = 0; q < P && inside; ++q) inside = normals[q].dot(x) <= h + eps;
-        if (!inside) continue;
-        if (x.norm() > 100.0 * h) throw ShapeError{"the node's hub is unbounded"};
-        bool known = false;
-        for (const Vec3& v : verts) known = known || (v - x).norm() <= 1e3 * eps;
-        if (!known) verts.push_back(x);
-      }
-  std::vector<std::vector<Vec3>> faces(P);
-  int count = 0;
-  for (size_t q = 0; q < P; ++q) {
-    std::vector<Vec3> on;
-    for (const Vec3& v : verts)
-      if (std::abs(normals[q].dot(v) - h) <= 1e3 * eps) on.push_back(v);
-    if (on.size() < 3) continue;
-    Vec3 m = Vec3::Zero();
-    for (const Vec3& v : on) m += v;
-    m /= static_cast<double>(on.size());
-    const Vec3 u = normals[q].unitOrthogonal(), w = normals[q].cross(u);
-    std::vector<std::pair<double, Vec3>> order;
-    for (const Vec3& v : on) order.push_back({std::atan2((v - m).dot(w), (v - m).dot(u)), v});
-    std::sort(order.begin(), order.end(),
-              [](const auto& l, const auto& r) { return l.first < r.first; });
-    for (const auto& ov : order) faces[q].push_back(c + ov.second);
-    ++count;
-  }
-  if (count < 4) throw ShapeError{"the node's hub is degenerate"};
-  return faces;
-}
-
 TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
-  const BeamSection& sec = o.beamSection;
-  const double size = sec.size();
-  const Vec3 c = p.nodePosition;
-  Vec3 n = p.nodeNormal.normalized();
-  if (!n.allFinite()) throw ShapeError{"a node without a normal"};
-  std::vector<Vec3> dirs;
-  for (const Vec3& d : p.nodeDirections) {
-    if (!(d.norm() > 0.5)) throw ShapeError{"a node member without a direction"};
-    dirs.push_back(d.normalized());
-  }
-  // The hub: a convex polyhedron with one facet normal to each member at distance h, closed by
-  // facets along +-n and two tangent directions where no member is near. h is large enough for
-  // each member's section to fit inside its facet.
-  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  constexpr double kClose = 0.7;  // radians: closing facets nearer a member are left out
-  std::vector<Vec3> normals = dirs;
-  for (const Vec3& q : {e1, Vec3(-e1), e2, Vec3(-e2), n, Vec3(-n)}) {
-    bool near = false;
-    for (const Vec3& d : dirs) near = near || std::acos(std::clamp(q.dot(d), -1.0, 1.0)) < kClose;
-    if (!near) normals.push_back(q);
-  }
-  double minAngle = 3.14159265358979323846;
-  for (size_t i = 0; i < dirs.size(); ++i)
-    for (size_t k = 0; k < normals.size(); ++k)
-      if (k != i)
-        minAngle = std::min(minAngle, std::acos(std::clamp(dirs[i].dot(normals[k]), -1.0, 1.0)));
-  if (minAngle < 1e-2) throw ShapeError{"two members of the node point the same way"};
-  // Round stubs of half the section's smaller extent, thinner where members are close so that
-  // each fits on its facet (a facet reaches h tan(angle / 2) from its centre towards a
-  // neighbour's).
-  const double rho =
-      0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
-                                                        : std::min(sec.widthMm, sec.heightMm));
-  const double h = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * size + 10.0;
-  const double stub = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * h;
-  const double scale = std::min(0.5, 0.98 * h * std::tan(0.5 * minAngle) / rho);
-  if (scale < 0.02) throw ShapeError{"two members of the node are too close for stubs"};
-  const auto hub = convexPolyhedron(c, normals, h);
+  auto built = nodeHub(p, o);
+  throwIfError(built.status());
+  const NodeHub& nh = built.value();
+  const Vec3 c = nh.centre, n = nh.normal;
+  const double h = nh.facetDistanceMm, stub = nh.spigotLengthMm, r = nh.spigotRadiusMm;
+  const auto& dirs = nh.directions;
+  const auto& hub = nh.facets;
   // Faces: the hub's, those under a stub with the stub's footprint cut out, and the stubs'.
   std::vector<TopoDS_Shape> faces;
-  for (size_t q = dirs.size(); q < normals.size(); ++q)
+  for (size_t q = dirs.size(); q < hub.size(); ++q)
     if (!hub[q].empty()) faces.push_back(polygonFace(hub[q]));
   for (size_t k = 0; k < dirs.size(); ++k) {
     const Vec3 d = dirs[k];
-    if (hub[k].empty()) throw ShapeError{"a member's facet is missing from the hub"};
     const Vec3 base = c + h * d;
     Vec3 z = n - n.dot(d) * d;
     if (z.norm() < 1e-6) z = d.unitOrthogonal();
     z.normalize();
     const Vec3 y = z.cross(d);
-    // A round stub (a spigot) of half the section's smaller extent.
-    const double r =
-        0.5 * scale *
-        (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
-                                                    : std::min(sec.widthMm, sec.heightMm));
     BRepBuilderAPI_MakePolygon outer;
     for (const Vec3& q : hub[k]) outer.Add(pnt(q));
     outer.Close();
@@ -549,9 +429,11 @@ Handle(TDocStd_Document) newDocument() {
 }
 
 /// Builds every prototype's shape, on several threads (shapes are independent; the result does
-/// not depend on the threads). Throws ShapeError for the first failing prototype in order.
+/// not depend on the threads). Throws ShapeError for the first failing prototype in order, or,
+/// with `failed`, leaves failing shapes null and sets (*failed)[i] to prototype i's reason.
 std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
-                                   const StepOptions& o) {
+                                   const StepOptions& o,
+                                   std::vector<std::string>* failed = nullptr) {
   const size_t n = prototypes.size();
   std::vector<TopoDS_Shape> shapes(n);
   std::vector<std::string> errors(n);
@@ -562,12 +444,12 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
       try {
         shapes[i] = buildShape(prototypes[i], o);
       } catch (const ShapeError& e) {
-        errors[i] = prototypes[i].name + ": " + e.message;
+        errors[i] = e.message;
         badOption[i] = e.badOption;
       } catch (const Standard_Failure& e) {
-        errors[i] = prototypes[i].name + ": OpenCASCADE: " + e.GetMessageString();
+        errors[i] = std::string("OpenCASCADE: ") + e.GetMessageString();
       } catch (const std::exception& e) {
-        errors[i] = prototypes[i].name + ": " + e.what();
+        errors[i] = e.what();
       }
     }
   };
@@ -577,8 +459,13 @@ std::vector<TopoDS_Shape> buildAll(const std::vector<StepPrototype>& prototypes,
   for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  if (failed) {
+    *failed = errors;
+    return shapes;
+  }
   for (size_t i = 0; i < n; ++i)
-    if (!errors[i].empty()) throw ShapeError{errors[i], badOption[i] != 0};
+    if (!errors[i].empty())
+      throw ShapeError{prototypes[i].name + ": " + errors[i], badOption[i] != 0};
   return shapes;
 }
 
@@ -713,42 +600,15 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
   return writeStepFiles(prototypes, prototypePaths, assemblyPath, assemblyName, tree, options);
 }
 
-Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
-                      const std::vector<std::string>& prototypePaths,
-                      const std::string& assemblyPath, const std::string& assemblyName,
-                      const StepAssemblyTree& tree, const StepOptions& options) {
-  initOcct();
-  if (prototypePaths.size() != prototypes.size())
-    return Status::internal("writeStepFiles: one path per prototype expected");
-  auto properMotion = [](const fabrication::Placement& p) {
-    return p.R.allFinite() && p.t.allFinite() && p.R.determinant() > 0.5;
-  };
-  auto checkInstance = [&](const StepInstance& in) {
-    if (in.prototype < 0 || in.prototype >= static_cast<int>(prototypes.size()))
-      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no prototype");
-    if (!properMotion(in.placement))
-      return Status::invalidInput(assemblyPath + ": instance " + in.name +
-                                  " is not a proper rigid motion");
-    return Status::ok();
-  };
-  for (const StepInstance& in : tree.instances) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
-  for (const StepSubAssembly& sub : tree.subAssemblies)
-    for (const StepInstance& in : sub.components) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
-  for (const StepSubAssemblyInstance& in : tree.subAssemblyInstances) {
-    if (in.subAssembly < 0 || in.subAssembly >= static_cast<int>(tree.subAssemblies.size()))
-      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no sub-assembly");
-    if (in.partIds.size() != tree.subAssemblies[in.subAssembly].components.size())
-      return Status::invalidInput(
-          assemblyPath + ": instance " + in.name + " names " + std::to_string(in.partIds.size()) +
-          " parts for " + std::to_string(tree.subAssemblies[in.subAssembly].components.size()) +
-          " components");
-    if (!properMotion(in.placement))
-      return Status::invalidInput(assemblyPath + ": instance " + in.name +
-                                  " is not a proper rigid motion");
-  }
-  std::string where = assemblyPath;
-  try {
-    const std::vector<TopoDS_Shape> built = buildAll(prototypes, options);
+namespace {
+
+/// Writes the prototype files and the assembly of shapes already built; `where` follows the file
+/// being written (for the caller's error messages).
+Status writeBuilt(const std::vector<StepPrototype>& prototypes,
+                  const std::vector<TopoDS_Shape>& built,
+                  const std::vector<std::string>& prototypePaths, const std::string& assemblyPath,
+                  const std::string& assemblyName, const StepAssemblyTree& tree,
+                  const StepOptions& options, std::string& where) {
     const bool assemble = !assemblyPath.empty() && !prototypes.empty();
     std::vector<std::string> texts(assemble ? prototypes.size() : 0);
     for (size_t i = 0; i < prototypes.size(); ++i) {
@@ -756,7 +616,7 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
       const std::string path = prototypePaths[i].empty()
                                    ? assemblyPath + ".prototype." + std::to_string(i)
                                    : prototypePaths[i];
-      where = path;
+      where = prototypePaths[i].empty() ? assemblyPath : path;
       Handle(TDocStd_Document) doc = newDocument();
       addPrototype(doc, prototypes[i], built[i]);
       Status st = writeDocument(doc, path, prototypes[i].name, options);
@@ -821,6 +681,101 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
     Status st = writeDocument(doc, assemblyPath, assemblyName, options);
     doc->Close();
     return st;
+}
+
+}  // namespace
+
+Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
+                      const std::vector<std::string>& prototypePaths,
+                      const std::string& assemblyPath, const std::string& assemblyName,
+                      const StepAssemblyTree& tree, const StepOptions& options,
+                      std::vector<StepFailure>* failures) {
+  initOcct();
+  if (prototypePaths.size() != prototypes.size())
+    return Status::internal("writeStepFiles: one path per prototype expected");
+  auto properMotion = [](const fabrication::Placement& p) {
+    return p.R.allFinite() && p.t.allFinite() && p.R.determinant() > 0.5;
+  };
+  auto checkInstance = [&](const StepInstance& in) {
+    if (in.prototype < 0 || in.prototype >= static_cast<int>(prototypes.size()))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no prototype");
+    if (!properMotion(in.placement))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name +
+                                  " is not a proper rigid motion");
+    return Status::ok();
+  };
+  for (const StepInstance& in : tree.instances) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
+  for (const StepSubAssembly& sub : tree.subAssemblies)
+    for (const StepInstance& in : sub.components) ROTPATCH_RETURN_IF_ERROR(checkInstance(in));
+  for (const StepSubAssemblyInstance& in : tree.subAssemblyInstances) {
+    if (in.subAssembly < 0 || in.subAssembly >= static_cast<int>(tree.subAssemblies.size()))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name + " has no sub-assembly");
+    if (in.partIds.size() != tree.subAssemblies[in.subAssembly].components.size())
+      return Status::invalidInput(
+          assemblyPath + ": instance " + in.name + " names " + std::to_string(in.partIds.size()) +
+          " parts for " + std::to_string(tree.subAssemblies[in.subAssembly].components.size()) +
+          " components");
+    if (!properMotion(in.placement))
+      return Status::invalidInput(assemblyPath + ": instance " + in.name +
+                                  " is not a proper rigid motion");
+  }
+  std::string where = assemblyPath;
+  try {
+    std::vector<std::string> errors;
+    const std::vector<TopoDS_Shape> built =
+        buildAll(prototypes, options, failures ? &errors : nullptr);
+    bool anyFailed = false;
+    for (const std::string& e : errors) anyFailed = anyFailed || !e.empty();
+    if (!anyFailed)
+      return writeBuilt(prototypes, built, prototypePaths, assemblyPath, assemblyName, tree,
+                        options, where);
+    // Leave the failed prototypes out: their files, and their instances in the assembly.
+    std::vector<int> keep(prototypes.size(), -1);
+    std::vector<StepPrototype> keptPrototypes;
+    std::vector<TopoDS_Shape> keptBuilt;
+    std::vector<std::string> keptPaths;
+    for (size_t i = 0; i < prototypes.size(); ++i) {
+      if (!errors[i].empty()) {
+        failures->push_back({static_cast<int>(i), prototypes[i].name, errors[i]});
+        continue;
+      }
+      keep[i] = static_cast<int>(keptPrototypes.size());
+      keptPrototypes.push_back(prototypes[i]);
+      keptBuilt.push_back(built[i]);
+      keptPaths.push_back(prototypePaths[i]);
+    }
+    StepAssemblyTree kept;
+    for (StepInstance in : tree.instances)
+      if (keep[in.prototype] >= 0) {
+        in.prototype = keep[in.prototype];
+        kept.instances.push_back(in);
+      }
+    std::vector<std::vector<int>> keptComponents(tree.subAssemblies.size());
+    std::vector<int> keepSub(tree.subAssemblies.size(), -1);
+    for (size_t k = 0; k < tree.subAssemblies.size(); ++k) {
+      StepSubAssembly sub;
+      sub.name = tree.subAssemblies[k].name;
+      for (size_t c = 0; c < tree.subAssemblies[k].components.size(); ++c) {
+        StepInstance in = tree.subAssemblies[k].components[c];
+        if (keep[in.prototype] < 0) continue;
+        in.prototype = keep[in.prototype];
+        sub.components.push_back(in);
+        keptComponents[k].push_back(static_cast<int>(c));
+      }
+      if (sub.components.empty()) continue;
+      keepSub[k] = static_cast<int>(kept.subAssemblies.size());
+      kept.subAssemblies.push_back(std::move(sub));
+    }
+    for (const StepSubAssemblyInstance& in : tree.subAssemblyInstances) {
+      if (keepSub[in.subAssembly] < 0) continue;
+      StepSubAssemblyInstance out = in;
+      out.subAssembly = keepSub[in.subAssembly];
+      out.partIds.clear();
+      for (int c : keptComponents[in.subAssembly]) out.partIds.push_back(in.partIds[c]);
+      kept.subAssemblyInstances.push_back(std::move(out));
+    }
+    return writeBuilt(keptPrototypes, keptBuilt, keptPaths, assemblyPath, assemblyName, kept,
+                      options, where);
   } catch (const ShapeError& e) {
     if (e.badOption) return Status::invalidInput(where + ": " + e.message);
     return Status::internal(where + ": " + e.message);

@@ -142,10 +142,20 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
                       const std::vector<std::string>& prototypePaths,
                       const std::string& assemblyPath, const std::string& assemblyName,
                       const std::vector<StepInstance>& instances, const StepOptions& options = {});
-/// As above, with the assembly of a tree.
+/// A prototype whose shape could not be built.
+struct StepFailure {
+  int prototype = -1;  ///< index into the prototypes
+  std::string name;    ///< the prototype's name (class id)
+  std::string reason;  ///< one line, without the name
+};
+
+/// As above, with the assembly of a tree. With `failures`, a prototype whose shape cannot be
+/// built is not an error: it is appended to *failures, and its file and its instances (directly
+/// and in sub-assemblies) are left out of what is written.
 Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
                       const std::vector<std::string>& prototypePaths,
                       const std::string& assemblyPath, const std::string& assemblyName,
-                      const StepAssemblyTree& tree, const StepOptions& options = {});
+                      const StepAssemblyTree& tree, const StepOptions& options = {},
+                      std::vector<StepFailure>* failures = nullptr);
 
 }  // namespace rotpatch::exporters

@@ -25,6 +25,9 @@ namespace {
 /// classification (congruence.cpp), so the tolerance must leave room above it.
 constexpr double kMinToleranceMm = 0.01;
 
+/// A frame's depth must be at least the panel size (median edge) over this.
+constexpr double kMinDepthPerPanel = 10.0;
+
 std::string fmt(double x) {
   std::ostringstream s;
   s << x;
@@ -214,6 +217,32 @@ Status checkOptions(const std::string& name, double unit, const FabricationOptio
   if (options.transitionSubdivision < 2)
     return Status::invalidInput(name + ": the transition subdivision must be >= 2");
   return Status::ok();
+}
+
+/// The panel size of a mesh: the median length of its face edges, mm.
+double medianEdgeMm(const geometry::PolygonSoup& mesh, double mm) {
+  std::vector<double> lengths;
+  for (const auto& f : mesh.faces)
+    for (size_t k = 0; k < f.size(); ++k)
+      lengths.push_back((mesh.points[f[(k + 1) % f.size()]] - mesh.points[f[k]]).norm() * mm);
+  if (lengths.empty()) return 0.0;
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  return lengths[lengths.size() / 2];
+}
+
+/// A frame depth below a tenth of the panel size is a slip of units (the depth is in mm), refused
+/// before any fabrication work with the smallest depth that is accepted.
+Status checkDepth(const std::string& name, const geometry::PolygonSoup& mesh, double mm,
+                  const FabricationOptions& options) {
+  if (options.frame == FrameType::kNone) return Status::ok();
+  const double panel = medianEdgeMm(mesh, mm);
+  const double least = panel / kMinDepthPerPanel;
+  if (options.depthMm >= least) return Status::ok();
+  std::ostringstream s;
+  s << name << ": --depth " << options.depthMm
+    << " mm is less than a tenth of the panel size (median edge " << std::lround(panel)
+    << " mm); use at least " << std::ceil(least) << " mm (the depth is in millimetres)";
+  return Status::invalidInput(s.str());
 }
 
 /// An empty model carrying the options it is made with.
@@ -648,6 +677,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   const double unit = unitToMillimetres(options.units);
   ROTPATCH_RETURN_IF_ERROR(checkOptions(name, unit, options));
   const double mm = unit * options.scale;
+  ROTPATCH_RETURN_IF_ERROR(checkDepth(name, input.mesh, mm, options));
 
   FabricationModel model = emptyModel(options, unit);
   StageClock clock;
