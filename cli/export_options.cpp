@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
 
@@ -56,6 +57,12 @@ Result<exporters::ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
                                 f.sheet + "'");
   o.sheets.nesting.spacing = f.spacing;
   o.sheets.nesting.margin = f.margin;
+  // schedule.json holds UTF-8 only (nlohmann::json::dump throws on other bytes).
+  try {
+    (void)nlohmann::json(f.material).dump();
+  } catch (const nlohmann::json::type_error&) {
+    return Status::invalidInput("--material: expected UTF-8 text");
+  }
   o.sheets.material = f.material;
   o.sheets.thicknessMm = f.thickness;
   o.stepOptions.schema = f.ap242 ? exporters::StepSchema::kAP242 : exporters::StepSchema::kAP214;

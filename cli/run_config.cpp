@@ -111,6 +111,17 @@ ConfigOption boolean(std::string key, std::string section, std::string help, boo
   return o;
 }
 
+// config.json and `config --print` hold UTF-8 only (nlohmann::json::dump throws on other bytes).
+// Seen with tests/fuzz's fuzz_cli: `run --material $'\xff'` made configToToml throw.
+bool isUtf8(const std::string& s) {
+  try {
+    (void)json(s).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
 ConfigOption text(std::string key, std::string section, std::string help,
                   std::string& (*ref)(RunConfig&), std::string flag = "") {
   ConfigOption o;
@@ -121,6 +132,7 @@ ConfigOption text(std::string key, std::string section, std::string help,
   o.get = [ref](const RunConfig& c) { return json(ref(const_cast<RunConfig&>(c))); };
   o.set = [ref](RunConfig& c, const json& j) -> std::string {
     if (!j.is_string()) return "expected a string";
+    if (!isUtf8(j.get<std::string>())) return "expected UTF-8 text";
     ref(c) = j.get<std::string>();
     return "";
   };

@@ -109,6 +109,24 @@ TEST(CliConfig, BadConfigurationsAreExitCode2WithOneLineAndNothingWritten) {
   EXPECT_NE(r.err.find("--wc: must be zero or positive"), std::string::npos) << r.err;
 }
 
+// Text that is not UTF-8 (--material of `run` and `export`) cannot go into
+// config.json or schedule.json; nlohmann::json::dump threw ("internal error", exit 1). Seen with
+// tests/fuzz's fuzz_cli. Now exit 2 naming the flag or the key, and nothing written.
+TEST(CliConfig, FuzzTextThatIsNotUtf8IsExitCode2) {
+  TempDir dir;
+  testing::writeText(dir.file("mesh.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  for (const std::string& args :
+       {std::string("run mesh.obj --out out --material 'st\xff" "eel'"),
+        std::string("export fab --material 'st\xff" "eel'")}) {
+    SCOPED_TRACE(args);
+    CommandResult r = testing::runCommand(cli() + " " + args, dir.path().string());
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--material: expected UTF-8 text"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+  }
+}
+
 TEST(CliConfig, FlagsOverrideTheFileAndDirConfigJsonRepeatsTheRunExactly) {
   TempDir dir;
   CommandResult ex = testing::runCommand(cli() + " example canopy --triangles 1500 --out canopy.obj",
