@@ -224,7 +224,7 @@ void addRemeshingOptions(std::vector<ConfigOption>& v) {
 void addDirectionOptions(std::vector<ConfigOption>& v) {
   v.push_back(real("segmentation.eps_s", "3.3, 4",
                    "epsilon_s: bound on delta_b (mean squared distance over the samples, normalised "
-                   "units); default the paper's 0.0025 over 36 samples; with a tolerance, where its search "
+                   "units), the paper's 0.0025 over its 36 samples; with a tolerance, where its search "
                    "starts (times tolerance_start); given as --eps-s, one run at it",
                    REF(double, pipeline.segmentation.epsS), 0, 1, true, "--eps-s"));
   v.push_back(integer("segmentation.seed", "impl.",

@@ -110,37 +110,55 @@ Status validateExportOptions(const ExportOptions& o) {
 
 Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section) {
   using fabrication::PartKind;
+  // A point of the section at offset o (orthogonal to the axis x) meets the end cuts at
+  // s_e = ((c_e - a) . n_e - o . n_e) / (x . n_e): the length between the cuts there is
+  // D - o . m with m = n_1 / (x . n_1) - n_0 / (x . n_0) (the prism of step_writer.cpp). Within
+  // the section's circumscribed radius R the shortest is D - R |m_perp|: the member cannot be
+  // built when that is not positive (the end cuts cross inside it). R scales with the section,
+  // so D / |m_perp| is the largest radius that fits.
+  const double radius = section.shape == BeamSection::Shape::kCircular
+                            ? 0.5 * section.diameterMm
+                            : 0.5 * std::hypot(section.widthMm, section.heightMm);
   for (PartKind kind : {PartKind::kBeam, PartKind::kWeb}) {
-    double shortest = std::numeric_limits<double>::infinity();
+    double worstShare = 0.0;  // R |m_perp| / D of the tightest member (>= 1: cannot be built)
+    double worstD = 0.0;
     int which = -1;
     for (size_t i = 0; i < model.parts.size(); ++i) {
       const auto& part = model.parts[i];
       if (part.kind != kind || part.element < 0 ||
           part.element >= static_cast<int>(model.members.size()))
         continue;
-      const auto& m = model.members[part.element];
-      const Vec3 x = (m.ends[1] - m.ends[0]).normalized();
-      const double clear = (m.endCuts[1].point - m.endCuts[0].point).dot(x);
-      if (clear < shortest) {
-        shortest = clear;
+      const auto& mem = model.members[part.element];
+      const Vec3 x = (mem.ends[1] - mem.ends[0]).normalized();
+      const Vec3 n0 = mem.endCuts[0].normal, n1 = mem.endCuts[1].normal;
+      const double c0 = x.dot(n0), c1 = x.dot(n1);
+      if (!(std::abs(c0) > 1e-9 && std::abs(c1) > 1e-9)) continue;  // the writer reports it
+      const double D = (mem.endCuts[1].point - mem.ends[0]).dot(n1) / c1 -
+                       (mem.endCuts[0].point - mem.ends[0]).dot(n0) / c0;
+      Vec3 m = n1 / c1 - n0 / c0;
+      m -= m.dot(x) * x;
+      const double share = D > 0 ? radius * m.norm() / D : std::numeric_limits<double>::infinity();
+      if (share > worstShare) {
+        worstShare = share;
+        worstD = D;
         which = static_cast<int>(i);
       }
     }
-    if (which < 0 || section.size() <= shortest) continue;
-    const double f = std::max(0.0, shortest) / section.size();
+    if (which < 0 || worstShare < 1.0) continue;
+    const double f = std::isfinite(worstShare) ? 0.999 / worstShare : 0.0;
     char buf[400];
     if (section.shape == BeamSection::Shape::kCircular)
       std::snprintf(buf, sizeof buf,
-                    "--beam-section: circle:%g does not fit the shortest %s (%s, %.0f mm between "
-                    "its end cuts); at most circle:%.0f fits",
+                    "--beam-section: circle:%g does not fit the %s %s (%.0f mm on its axis between "
+                    "its end cuts, which cross inside the section); at most circle:%.0f fits",
                     section.diameterMm, fabrication::partKindName(kind),
-                    model.parts[which].id.c_str(), shortest, std::floor(f * section.diameterMm));
+                    model.parts[which].id.c_str(), worstD, std::floor(f * section.diameterMm));
     else
       std::snprintf(buf, sizeof buf,
-                    "--beam-section: rect:%gx%g does not fit the shortest %s (%s, %.0f mm between "
-                    "its end cuts); at most rect:%.0fx%.0f fits",
+                    "--beam-section: rect:%gx%g does not fit the %s %s (%.0f mm on its axis between "
+                    "its end cuts, which cross inside the section); at most rect:%.0fx%.0f fits",
                     section.widthMm, section.heightMm, fabrication::partKindName(kind),
-                    model.parts[which].id.c_str(), shortest, std::floor(f * section.widthMm),
+                    model.parts[which].id.c_str(), worstD, std::floor(f * section.widthMm),
                     std::floor(f * section.heightMm));
     return Status::invalidInput(buf);
   }

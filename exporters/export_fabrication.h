@@ -55,10 +55,10 @@ struct ExportReport {
 /// Checks the options (one line naming the option on failure, kInvalidInput).
 Status validateExportOptions(const ExportOptions& options);
 
-/// Checks the section against the model before anything is built: a section whose largest
-/// extent exceeds the clear length (between the end cuts) of the shortest beam or web is refused
-/// (kInvalidInput, one line naming --beam-section, the member and the largest section of the same
-/// proportions that fits).
+/// Checks the section against the model before anything is built: a section in which the end
+/// cuts of some beam or web would cross (within the section's circumscribed circle, so a little
+/// on the safe side) is refused (kInvalidInput, one line naming --beam-section, the member and
+/// the largest section of the same proportions that fits). Short members that can be built pass.
 Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section);
 
 /// Writes the outputs of `model` into fabDir (which must exist). On failure nothing of this

@@ -11,9 +11,9 @@ rm -rf "$out.tmp" && mkdir -p "$out.tmp"
 (
   cd "$out.tmp"
   "$rotpatch" example canopy --triangles 6000 --out input.obj
-  # eps_s 2e-5 (an RMS of 0.45% of the model size) separates the canopy's three arcs; the paper's
-  # default 0.0025 (an RMS of 5%) fits the whole canopy by one patch, 4% of its diagonal away.
-  "$rotpatch" run input.obj --out run --eps-s 0.00002 --fabricate --units m
+  # The default run: the tolerance search for the largest repetition within 1% of the diagonal,
+  # both ways, with the boundary kept (it settles on the canopy's three arcs, eps_s 1.7e-5).
+  "$rotpatch" run input.obj --out run --fabricate --units m
   "$rotpatch" report run
 )
 rm -rf "$out" && mv "$out.tmp" "$out"

@@ -123,7 +123,7 @@ TEST(CliConventions, RunHelpIsGroupedWithDefaults) {
   struct Case {
     std::string option, group, text;
   };
-  for (const Case& c : {Case{"--eps-s", "Essential", "[default: 0.0025]"},
+  for (const Case& c : {Case{"--eps-s", "Essential", "[default: 6.94444"},
                         Case{"--out", "Essential", "REQUIRED"},
                         Case{"--fabricate", "Essential", ""},
                         Case{"--frame", "Fabrication", "[default: none]"},
@@ -166,7 +166,8 @@ TEST(CliConventions, SegmentAndRunShortOfEpsSBothExitOne) {
 TEST(CliConventions, AlikeWarningsAreSummarisedInOneLine) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
-  const std::string args = "run '" + mesh + "' --fabricate --units m --dxf --sheet 200x200 --out ";
+  // Panels of 1 m (the default tolerance would ask for smaller ones): every one larger than the sheet.
+  const std::string args = "run '" + mesh + "' --fabricate --units m --edge-length 1.0 --tolerance 0 --dxf --sheet 200x200 --out ";
   CommandResult r = rotpatch(args + "'" + dir.file("a") + "'");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::istringstream err(r.err);
@@ -205,7 +206,8 @@ bool hasStagingName(const std::string& text) {
 TEST(CliConventions, NoStagingPathInMessagesOrFiles) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "canopy", 1000);
-  CommandResult r = rotpatch("run '" + mesh + "' --out '" + dir.file("out") + "' --fabricate --units m");
+  CommandResult r = rotpatch("run '" + mesh + "' --out '" + dir.file("out") +
+                             "' --fabricate --units m --edge-length 1.0 --tolerance 0");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   CommandResult rep = rotpatch("report '" + dir.file("out") + "'");
   ASSERT_EQ(rep.exitCode, 0) << rep.err;

@@ -27,8 +27,9 @@ std::string exampleMesh(const TempDir& dir, const std::string& name, int triangl
 TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "c1-canopy", 1500);
-  // The canopy is about 17 units long: metres, with panels of about 1.5 m (a few dozen parts).
-  CommandResult r = testing::runCommand(cli() + " run " + mesh + " --out run --fabricate --units m --edge-length 1.5",
+  // The canopy is about 17 units long: metres, with panels of about 1.5 m (a few dozen parts),
+  // too coarse for the default tolerance of 1% (--tolerance 0: none).
+  CommandResult r = testing::runCommand(cli() + " run " + mesh + " --out run --fabricate --units m --edge-length 1.5 --tolerance 0",
                                         dir.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   // Progress lines on stderr (not a terminal: plain lines), one per stage.
@@ -65,8 +66,10 @@ TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
 TEST(CliSweep, GridRunsInParallelIntoATablePlotAndSlurmScript) {
   TempDir dir;
   const std::string mesh = exampleMesh(dir, "c1-canopy", 1200);
+  // A sweep over eps_s measures the trade-off of Section 4.1 itself: no tolerance to meet.
+  testing::writeText(dir.file("base.toml"), "[options]\ntolerance = \"0\"\n");
   CommandResult r = testing::runCommand(cli() + " sweep " + mesh +
-                                            " --param eps-s=0.002,0.004 --param wc=5,10 --out s --jobs 2",
+                                            " --param eps-s=0.002,0.004 --param wc=5,10 --out s --jobs 2 --config base.toml",
                                         dir.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const std::string csv = testing::readText(dir.file("s/sweep.csv"));

@@ -533,7 +533,9 @@ TEST(StepWriter, FailuresNameTheShapeAndLeaveNoFile) {
   StepPrototype b = beam(BeamSection::Shape::kRectangular);
   b.beamEnds[1] = b.beamEnds[0];
   Status st = writePrototypeStep(dir.file("bad.step"), b);
-  EXPECT_EQ(st.code(), ErrorCode::kInternal);
+  // A member of zero length is a part that cannot be built (part_solids.cpp), not a broken
+  // invariant: the exports list it and go on.
+  EXPECT_EQ(st.code(), ErrorCode::kInvalidInput);
   EXPECT_NE(st.message().find("B-1"), std::string::npos) << st.message();
   EXPECT_TRUE(dir.entries().empty());
   StepInstance mirror;

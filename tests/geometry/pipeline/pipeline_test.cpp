@@ -43,6 +43,7 @@ TEST(Pipeline, AFoldedProfileIsOptimisedAgainWithTheFoldTerm) {
   auto input = loadInputSurface(shared + "/data/meshes/compas__hypar.obj");
   ASSERT_TRUE(input.isOk()) << input.status().message();
   PipelineOptions o;
+  o.segmentation.epsS = kPaperEpsS;  // measured at the paper's eps_s as a bound on the Eq. 7 mean
   o.optimization.wv = 0;
   // With E_n's normal-gap terms weighted by the gap (the default), the repeat with the fold
   // term leaves 14 folded edges here: the safety net is measured with Eq. 9 as written.
@@ -118,7 +119,10 @@ TEST(Pipeline, TheSpeedTermKeepsRealMeshesUnfolded) {
     SCOPED_TRACE(name);
     auto input = loadInputSurface(shared + "/data/meshes/" + name + ".obj");
     ASSERT_TRUE(input.isOk()) << input.status().message();
-    auto res = runPipeline(input.value(), PipelineOptions{});
+    // Measured at the paper's eps_s as a bound on the Eq. 7 mean (a few large patches).
+    PipelineOptions defaults;
+    defaults.segmentation.epsS = kPaperEpsS;
+    auto res = runPipeline(input.value(), defaults);
     ASSERT_TRUE(res.isOk()) << res.status().message();
     EXPECT_FALSE(res->foldTermUsed);
     EXPECT_EQ(res->stats.foldedEdges, 0);
@@ -126,7 +130,7 @@ TEST(Pipeline, TheSpeedTermKeepsRealMeshesUnfolded) {
     EXPECT_GT(res->stats.r, 0.5);
     expectSpeedsInBand(res->assembly);
     if (name != "dos__M2_eq_quad2") continue;
-    PipelineOptions off;
+    PipelineOptions off = defaults;
     off.optimization.wv = 0;
     off.normalGapEdges = 0;  // M2 folded without the term with Eq. 9 as written; it does not
                              // with E_n's normal-gap terms weighted by the gap (the default)

@@ -103,7 +103,9 @@ TEST(ToleranceSearch, TakesTheCoarseStepsFirstAndKeepsAFineRun) {
   // The fine steps start at the first coarse step within the tolerance.
   size_t within = 0;
   while (within < m && !(a[within].failure.empty() && a[within].hausdorff <= 0.02)) ++within;
-  if (within < m) EXPECT_EQ(a[m].epsS, a[within].epsS);
+  if (within < m) {
+    EXPECT_EQ(a[m].epsS, a[within].epsS);
+  }
   EXPECT_EQ(st.nf, a[m].nf);
   EXPECT_TRUE(st.toleranceMet);
   expectTheDirectRun(input, o, res.value());

@@ -312,8 +312,9 @@ TEST(Segmentation, MinimalSurfacesAndSharedMeshesGiveALayoutAtEveryEps) {
       auto layout = segment(mesh, testOptions(eps), &stats);
       ASSERT_TRUE(layout.isOk()) << layout.status().message();
       expectValidLayout(*layout);
-      if (stats.pathsRemovedForQuads > 0)
+      if (stats.pathsRemovedForQuads > 0) {
         EXPECT_NE(layout->message.find("could not be split"), std::string::npos) << layout->message;
+      }
     }
   }
 }
