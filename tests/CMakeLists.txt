@@ -117,13 +117,15 @@ add_test(NAME Architecture.IncludesFlowOneWay
 add_test(NAME Architecture.ModuleMapListsEveryHeader
   COMMAND ${ROTPATCH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_map.py
     ${PROJECT_SOURCE_DIR})
+set_tests_properties(Architecture.IncludesFlowOneWay Architecture.ModuleMapListsEveryHeader
+  PROPERTIES LABELS "quick")
 
 # The installed CMake package: cmake --install into a temporary prefix, then a consumer project
 # with find_package(rotpatch) built and run (tests/package/check_package.sh).
 add_test(NAME Package.ConsumerBuildsAgainstTheInstalledPackage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.sh ${PROJECT_BINARY_DIR}
     ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
-set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS package)
+set_tests_properties(Package.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS "slow;package")
 
 # Labels quick / slow and scheduling of the discovered tests, applied after discovery.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

@@ -1,4 +1,28 @@
-# The slow tests (label `slow`): measured with `ctest -j2` on the shared 2-core machine, seconds
-# in the comments. Everything else is `quick` (tests/test_labels.cmake).
+# The slow tests (label `slow`): 4 s or longer with `ctest -j2` on the 2-core machine
+# (measured 2026-12-25 on the integration build, seconds in the comments). Everything else is
+# `quick` (tests/test_labels.cmake).
 set(ROTPATCH_SLOW_TESTS
+  Segmentation.MinimalSurfacesAndSharedMeshesGiveALayoutAtEveryEps  # 357 s
+  CliReport.FabricatedRunGetsSheetPreviewsAndAReport  # 18 s
+  RunCommand.FabricateWithASectionLargerThanTheBeamsIsBadInput  # 15 s
+  RunCommand.SameInputAndSeedGiveIdenticalFiles  # 14 s
+  RunCommand.TargetFacesSetsTheFaceCount  # 13 s
+  Pipeline.TheSpeedTermKeepsRealMeshesUnfolded  # 11 s
+  Pipeline.AFoldedProfileIsOptimisedAgainWithTheFoldTerm  # 10 s
+  CliSweep.GridRunsInParallelIntoATablePlotAndSlurmScript  # 10 s
+  RunCommand.WritesTheDocumentedFilesAndTheReportMatchesTheMesh  # 7 s
+  RunCommand.PlanarGivesPlanarFixedFaces  # 7 s
+  Pipeline.FreeFormGridLayoutsGiveSeamlessMeshesOfCongruentRows  # 6 s
+  CliConventions.SegmentAndRunShortOfEpsSBothExitOne  # 6 s
+  ToleranceSearch.TakesTheCoarseStepsFirstAndKeepsAFineRun  # 6 s
+  HtmlReport.LoadsInHeadlessChromiumWithoutErrorsAndTheCanvasIsNotBlank  # 5 s
+  ToleranceSearch.KeepsTheLargestRWithinTheTolerance  # 5 s
+  Pipeline.ProfileSpeedsStayInTheirBand  # 5 s
+  CliInput.FiftyMegabytesOfRandomBytesAreRefusedWithOneLine  # 5 s
+  RunCommand.FabricateWritesTheFabricationFilesOfTheRun  # 5 s
+  CliConventions.AlikeWarningsAreSummarisedInOneLine  # 5 s
+  RunCommand.ToleranceSearchKeepsTheLargestRWithinTheTolerance  # 4 s
+  CliConventions.NoStagingPathInMessagesOrFiles  # 4 s
+  RunCommand.SymmetryGivesAMirrorSymmetricMesh  # 4 s
+  Pipeline.AlignedRowsNeedLessTransitionThanUniformRows  # 4 s
 )

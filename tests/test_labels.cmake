@@ -1,6 +1,6 @@
 # Labels and scheduling of every test, read by ctest after the tests that gtest_discover_tests
 # found (tests/CMakeLists.txt appends this file to TEST_INCLUDE_FILES):
-#   slow   the tests named in ROTPATCH_SLOW_TESTS (longer than about 5 s on a shared 2-core
+#   slow   the tests named in ROTPATCH_SLOW_TESTS (4 s or longer on a shared 2-core
 #          machine); `make test-quick` runs everything else, `ctest -L quick`
 #   quick  every other test: a new test is quick until it is listed here
 # ROTPATCH_SERIAL_TESTS run alone (RUN_SERIAL: they send signals at a moment of a run);

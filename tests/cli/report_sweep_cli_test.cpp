@@ -49,14 +49,16 @@ TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
   EXPECT_NE(html.find("Fabrication schedule"), std::string::npos);
   EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos);
   EXPECT_NE(html.find("Input <code>" + mesh + "</code>"), std::string::npos);
-  // The same canopy read as millimetres: members shorter than their 60 x 120 mm section cannot
-  // be cut. The failure is one line naming the file by its place in DIR, and nothing remains.
-  CommandResult mm = testing::runCommand(cli() + " --quiet run " + mesh + " --out mm --fabricate --edge-length 1.5",
+  // The same canopy read as millimetres: members of about 1.5 mm under 60 x 120 mm sections.
+  // Their end cuts do not cross (the seams are smooth), so the parts can be built and are
+  // written, but they overlap: checks.json lists the clashes.
+  CommandResult mm = testing::runCommand(cli() + " --quiet run " + mesh +
+                                             " --out mm --fabricate --edge-length 1.5 --tolerance 0",
                                          dir.path().string());
-  EXPECT_NE(mm.exitCode, 0);
-  EXPECT_EQ(testing::lineCount(mm.err), 1) << mm.err;
-  EXPECT_EQ(mm.err.rfind("rotpatch: mm/fab/", 0), 0u) << mm.err;
-  EXPECT_EQ(dir.entries(), (std::vector<std::string>{mesh, "run"}));
+  ASSERT_EQ(mm.exitCode, 0) << mm.err;
+  const auto checks = nlohmann::json::parse(testing::readText(dir.file("mm/fab/checks.json")));
+  EXPECT_GT(checks["clashes"].get<int>(), 0);
+  EXPECT_EQ(checks["clashes"].get<size_t>(), checks["pairs"].size());
   // Quiet: no progress, no summary.
   CommandResult q = testing::runCommand(cli() + " --quiet run " + mesh + " --out quiet", dir.path().string());
   ASSERT_EQ(q.exitCode, 0) << q.err;
