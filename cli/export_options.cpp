@@ -32,9 +32,15 @@ void addExportFlags(CLI::App* cmd, ExportFlags& f) {
   cmd->add_flag("--ap242", f.ap242, "STEP AP242 instead of AP214");
   cmd->add_option(
       "--beam-section", f.beamSection,
-      "Section of beams and webs: rect:WxH, rect:W or circle:D in mm (default rect:60x120)");
+      "Section of beams and webs: rect:WxH, rect:W or circle:D in mm (default rect:60x120, or "
+      "the largest standard section that fits the shortest member; a section given that does "
+      "not fit is refused)");
   cmd->add_option("--panel-thickness", f.panelThickness,
                   "STEP panels as solids of this thickness in mm (default 0: surfaces)");
+  cmd->add_option("--bearing", f.bearing,
+                  "Gap between a member's top face and the panel on it, mm (default 5)");
+  cmd->add_option("--clash-tolerance", f.clashTolerance,
+                  "Overlaps up to this depth count as contact in checks.json, mm (default 1)");
 }
 
 Result<exporters::ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
@@ -66,10 +72,15 @@ Result<exporters::ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
   o.sheets.material = f.material;
   o.sheets.thicknessMm = f.thickness;
   o.stepOptions.schema = f.ap242 ? exporters::StepSchema::kAP242 : exporters::StepSchema::kAP214;
-  auto section = exporters::parseBeamSection(f.beamSection);
-  if (!section) return section.status();
-  o.stepOptions.beamSection = section.value();
+  o.fitSection = f.beamSection.empty();
+  if (!o.fitSection) {
+    auto section = exporters::parseBeamSection(f.beamSection);
+    if (!section) return section.status();
+    o.stepOptions.beamSection = section.value();
+  }
   o.stepOptions.panelThicknessMm = f.panelThickness;
+  o.connection.bearingMm = f.bearing;
+  o.clash.contactToleranceMm = f.clashTolerance;
   ROTPATCH_RETURN_IF_ERROR(exporters::validateExportOptions(o));
   return o;
 }
@@ -119,8 +130,31 @@ void printExportReport(const std::string& dir, const exporters::ExportReport& r)
         "  STEP: %d prototypes, %d instances (%d in %d patch columns), assembly.step %.1f MB\n",
         r.stepPrototypes, r.stepInstances, r.stepColumns.nestedParts, r.stepColumns.subAssemblies,
         r.assemblyStepBytes / 1e6);
-  std::printf("  time: STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s\n", r.stepSeconds,
-              r.dxfSeconds, r.viewSeconds, r.scheduleSeconds);
+  const auto& cm = r.connection;
+  if (t.nodes > 0) {
+    char sec[64];
+    if (cm.section.shape == exporters::BeamSection::Shape::kCircular)
+      std::snprintf(sec, sizeof sec, "circle:%g", cm.section.diameterMm);
+    else
+      std::snprintf(sec, sizeof sec, "rect:%gx%g", cm.section.widthMm, cm.section.heightMm);
+    std::printf(
+        "  connections: section %s%s, hubs %.0f-%.0f mm (members stop at the hub facets), panels "
+        "%.1f mm off the node centres; shortest cut %.0f mm (%s)\n",
+        sec, cm.sectionFitted ? " (the largest standard section that fits)" : "",
+        cm.minHubRadiusMm, cm.maxHubRadiusMm, cm.panelOffsetMm, cm.shortestClearMm,
+        cm.shortestMember.c_str());
+  }
+  const auto& c = r.checks;
+  if (c.clashesChecked)
+    std::printf("  checks: %zu clash(es) in %d pairs tested, %d part(s) not built", c.clashes.size(),
+                c.clashPairsTested, c.failedParts());
+  if (!c.edgeGaps.empty())
+    std::printf(", largest gap of a curved panel edge to its member %.1f mm (%s edge %d)",
+                c.edgeGaps.front().sagittaMm, c.edgeGaps.front().panel.c_str(),
+                c.edgeGaps.front().edge);
+  if (c.clashesChecked) std::printf("\n");
+  std::printf("  time: STEP %.2f s, DXF %.2f s, view %.2f s, schedules %.2f s, clash check %.2f s\n",
+              r.stepSeconds, r.dxfSeconds, r.viewSeconds, r.scheduleSeconds, c.clashSeconds);
   std::fflush(stdout);
 }
 

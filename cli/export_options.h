@@ -20,12 +20,14 @@ struct ExportFlags {
   std::string material = "aluminium";
   double thickness = 3.0;
   bool ap242 = false;
-  std::string beamSection = "rect:60x120";
+  std::string beamSection;  ///< empty: rect:60x120, or the largest standard section that fits
   double panelThickness = 0.0;
+  double bearing = 5.0;
+  double clashTolerance = 1.0;
 };
 
 /// Adds --step, --dxf, --sheet, --spacing, --margin, --material, --thickness, --ap242,
-/// --beam-section and --panel-thickness to `cmd`.
+/// --beam-section, --panel-thickness, --bearing and --clash-tolerance to `cmd`.
 void addExportFlags(CLI::App* cmd, ExportFlags& flags);
 
 /// The ExportOptions of the flags (with neither --step nor --dxf: everything), or the one-line

@@ -672,6 +672,7 @@ void addStepExportOptions(std::vector<ConfigOption>& v) {
       auto s = exporters::parseBeamSection(j.get<std::string>());
       if (!s) return s.status().message();
       c.exportOptions.stepOptions.beamSection = s.value();
+      c.exportOptions.fitSection = false;  // a section given is refused when it does not fit
       return "";
     };
     v.push_back(o);

@@ -5,6 +5,7 @@ find_package(Libnest2D REQUIRED)
 add_library(rotpatch_exporters
   class_colours.cpp
   clash_check.cpp
+  connection_model.cpp
   cutting_sheets.cpp
   dxf_writer.cpp
   export_checks.cpp

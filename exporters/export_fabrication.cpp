@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "exporters/class_colours.h"
 #include "exporters/step_parts.h"
@@ -19,6 +20,12 @@ namespace rotpatch::exporters {
 namespace fs = std::filesystem;
 
 namespace {
+
+bool sameSection(const BeamSection& a, const BeamSection& b) {
+  return a.shape == b.shape && (a.shape == BeamSection::Shape::kCircular
+                                    ? a.diameterMm == b.diameterMm
+                                    : a.widthMm == b.widthMm && a.heightMm == b.heightMm);
+}
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -102,70 +109,149 @@ Status validateExportOptions(const ExportOptions& o) {
     return Status::invalidInput("--thickness: must be a non-negative number of millimetres");
   if (!std::isfinite(o.stepOptions.panelThicknessMm) || o.stepOptions.panelThicknessMm < 0)
     return Status::invalidInput("--panel-thickness: must be a non-negative number of millimetres");
+  if (!std::isfinite(o.connection.bearingMm) || o.connection.bearingMm < 0)
+    return Status::invalidInput("--bearing: must be a non-negative number of millimetres");
+  if (!std::isfinite(o.clash.contactToleranceMm) || o.clash.contactToleranceMm < 0)
+    return Status::invalidInput("--clash-tolerance: must be a non-negative number of millimetres");
   const auto& s = o.stepOptions.beamSection;
   if (!finitePositive(s.widthMm) || !finitePositive(s.heightMm) || !finitePositive(s.diameterMm))
     return Status::invalidInput("--beam-section: dimensions must be positive millimetres");
   return Status::ok();
 }
 
-Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section) {
-  using fabrication::PartKind;
-  // A point of the section at offset o (orthogonal to the axis x) meets the end cuts at
-  // s_e = ((c_e - a) . n_e - o . n_e) / (x . n_e): the length between the cuts there is
-  // D - o . m with m = n_1 / (x . n_1) - n_0 / (x . n_0) (the prism of step_writer.cpp). Within
-  // the section's circumscribed radius R the shortest is D - R |m_perp|: the member cannot be
-  // built when that is not positive (the end cuts cross inside it). R scales with the section,
-  // so D / |m_perp| is the largest radius that fits.
-  const double radius = section.shape == BeamSection::Shape::kCircular
-                            ? 0.5 * section.diameterMm
-                            : 0.5 * std::hypot(section.widthMm, section.heightMm);
-  for (PartKind kind : {PartKind::kBeam, PartKind::kWeb}) {
-    double worstShare = 0.0;  // R |m_perp| / D of the tightest member (>= 1: cannot be built)
-    double worstD = 0.0;
-    int which = -1;
-    for (size_t i = 0; i < model.parts.size(); ++i) {
-      const auto& part = model.parts[i];
-      if (part.kind != kind || part.element < 0 ||
-          part.element >= static_cast<int>(model.members.size()))
-        continue;
-      const auto& mem = model.members[part.element];
-      const Vec3 x = (mem.ends[1] - mem.ends[0]).normalized();
-      const Vec3 n0 = mem.endCuts[0].normal, n1 = mem.endCuts[1].normal;
-      const double c0 = x.dot(n0), c1 = x.dot(n1);
-      if (!(std::abs(c0) > 1e-9 && std::abs(c1) > 1e-9)) continue;  // the writer reports it
-      const double D = (mem.endCuts[1].point - mem.ends[0]).dot(n1) / c1 -
-                       (mem.endCuts[0].point - mem.ends[0]).dot(n0) / c0;
-      Vec3 m = n1 / c1 - n0 / c0;
-      m -= m.dot(x) * x;
-      const double share = D > 0 ? radius * m.norm() / D : std::numeric_limits<double>::infinity();
-      if (share > worstShare) {
-        worstShare = share;
-        worstD = D;
-        which = static_cast<int>(i);
-      }
-    }
-    if (which < 0 || worstShare < 1.0) continue;
-    const double f = std::isfinite(worstShare) ? 0.999 / worstShare : 0.0;
-    char buf[400];
-    if (section.shape == BeamSection::Shape::kCircular)
-      std::snprintf(buf, sizeof buf,
-                    "--beam-section: circle:%g does not fit the %s %s (%.0f mm on its axis between "
-                    "its end cuts, which cross inside the section); at most circle:%.0f fits",
-                    section.diameterMm, fabrication::partKindName(kind),
-                    model.parts[which].id.c_str(), worstD, std::floor(f * section.diameterMm));
-    else
-      std::snprintf(buf, sizeof buf,
-                    "--beam-section: rect:%gx%g does not fit the %s %s (%.0f mm on its axis between "
-                    "its end cuts, which cross inside the section); at most rect:%.0fx%.0f fits",
-                    section.widthMm, section.heightMm, fabrication::partKindName(kind),
-                    model.parts[which].id.c_str(), worstD, std::floor(f * section.widthMm),
-                    std::floor(f * section.heightMm));
+Status checkSectionFits(const fabrication::FabricationModel& model, const ExportOptions& options) {
+  const BeamSection& section = options.stepOptions.beamSection;
+  auto shortest = [&](double f, std::string* id) {
+    BeamSection s = section;
+    s.widthMm *= f;
+    s.heightMm *= f;
+    s.diameterMm *= f;
+    return shortestCut(model, s, options.connection, id);
+  };
+  std::string id;
+  const double clear = shortest(1.0, &id);
+  if (id.empty() || clear >= kMinClearMm) return Status::ok();
+  char buf[400];
+  const bool fixedHubs = options.connection.hubRadiusMm > 0 || model.nodeSetbackMm > 0;
+  if (fixedHubs && shortest(1e-9, nullptr) < kMinClearMm) {
+    std::snprintf(buf, sizeof buf,
+                  "--node-setback: the hubs leave no length of member %s (%.0f mm between its end "
+                  "cuts); choose a smaller --node-setback",
+                  id.c_str(), clear);
     return Status::invalidInput(buf);
   }
+  // The largest factor of the section that fits: halved until it fits (hubs are at least
+  // 10 mm, so members shorter than about 20 mm take none), then bisected.
+  double lo = 0.5, hi = 1.0;
+  int halvings = 0;
+  while (shortest(lo, nullptr) < kMinClearMm && halvings < 60) {
+    hi = lo;
+    lo *= 0.5;
+    ++halvings;
+  }
+  const bool none = halvings == 60;
+  for (int it = 0; it < 40 && !none; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (shortest(mid, nullptr) >= kMinClearMm ? lo : hi) = mid;
+  }
+  // Rounded down (to 0.1 mm, or 3 digits below 1 mm): a section that fits.
+  auto down = [&](double mm) {
+    return mm >= 1.0 ? std::floor(mm * 10.0) / 10.0 : std::floor(mm * 1e3) / 1e3;
+  };
+  char most[96];
+  if (none)
+    std::snprintf(most, sizeof most, "no section fits (the smallest hubs overlap)");
+  else if (section.shape == BeamSection::Shape::kCircular)
+    std::snprintf(most, sizeof most, "at most circle:%g fits", down(lo * section.diameterMm));
+  else
+    std::snprintf(most, sizeof most, "at most rect:%gx%g fits", down(lo * section.widthMm),
+                  down(lo * section.heightMm));
+  if (section.shape == BeamSection::Shape::kCircular)
+    std::snprintf(buf, sizeof buf,
+                  "--beam-section: circle:%g does not fit the shortest member (%s: its hubs "
+                  "overlap, %.0f mm between the end cuts); %s",
+                  section.diameterMm, id.c_str(), clear, most);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "--beam-section: rect:%gx%g does not fit the shortest member (%s: its hubs "
+                  "overlap, %.0f mm between the end cuts); %s",
+                  section.widthMm, section.heightMm, id.c_str(), clear, most);
+  return Status::invalidInput(buf);
+}
+
+Status chooseSection(const fabrication::FabricationModel& model, ExportOptions& options) {
+  if (options.connection.hubRadiusMm <= 0) options.connection.hubRadiusMm = options.stepOptions.hubRadiusMm;
+  Status fits = checkSectionFits(model, options);
+  if (fits || !options.fitSection) return fits;
+  auto s = fittingSection(model, options.stepOptions.beamSection, options.connection);
+  if (!s) {
+    // Name the largest section that would fit, from the smallest of the table.
+    ExportOptions smallest = options;
+    smallest.stepOptions.beamSection = standardSections(options.stepOptions.beamSection.shape)[0];
+    const Status st = checkSectionFits(model, smallest);
+    const std::string why = st ? std::string() : st.message();
+    const size_t at = why.find("; ");
+    return Status::invalidInput(
+        "no standard section fits the shortest member (" + why.substr(0, at) + ")" +
+        (at == std::string::npos ? std::string() : why.substr(at)) +
+        "; check --units and --scale, or give --beam-section");
+  }
+  options.stepOptions.beamSection = s.value();
   return Status::ok();
 }
 
 namespace {
+
+/// Per curved panel edge, the largest distance of the edge from the straight chord of its ends
+/// (the member under it runs along that chord), largest first.
+std::vector<EdgeGap> edgeGaps(const fabrication::FabricationModel& model) {
+  using fabrication::PanelSurfaceType;
+  std::map<std::pair<int, int>, std::string> memberOf;
+  for (const auto& part : model.parts)
+    if (part.kind == fabrication::PartKind::kBeam && part.layer == fabrication::Layer::kTop) {
+      const auto& m = model.members[part.element];
+      memberOf[{std::min(m.nodes[0], m.nodes[1]), std::max(m.nodes[0], m.nodes[1])}] = part.id;
+    }
+  std::vector<int> partOfPanel(model.panels.size(), -1);
+  for (size_t i = 0; i < model.parts.size(); ++i)
+    if (model.parts[i].kind == fabrication::PartKind::kPanel)
+      partOfPanel[model.parts[i].element] = static_cast<int>(i);
+  std::vector<EdgeGap> gaps;
+  constexpr int kSamples = 16;
+  static const double st[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (size_t f = 0; f < model.panels.size(); ++f) {
+    const auto& p = model.panels[f];
+    const auto& s = p.surface;
+    if (s.corners.size() != 4 || p.vertices.size() != 4 || partOfPanel[f] < 0) continue;
+    if (s.type != PanelSurfaceType::kRotational && s.type != PanelSurfaceType::kGrid) continue;
+    if (s.type == PanelSurfaceType::kGrid &&
+        (s.gridSize < 2 || s.grid.size() != static_cast<size_t>(s.gridSize) * s.gridSize))
+      continue;  // cannot be built (listed as such)
+    for (int k = 0; k < 4; ++k) {
+      const int l = (k + 1) % 4;
+      const Vec3 a = s.point(st[k][0], st[k][1]), b = s.point(st[l][0], st[l][1]);
+      const Vec3 x = (b - a).normalized();
+      double worst = 0;
+      for (int i = 1; i < kSamples; ++i) {
+        const double t = static_cast<double>(i) / kSamples;
+        const Vec3 q = s.point((1 - t) * st[k][0] + t * st[l][0], (1 - t) * st[k][1] + t * st[l][1]);
+        const Vec3 d = q - a;
+        worst = std::max(worst, (d - d.dot(x) * x).norm());
+      }
+      EdgeGap g;
+      g.panel = model.parts[partOfPanel[f]].id;
+      g.edge = k;
+      const int u = p.vertices[k], v = p.vertices[l];
+      auto it = memberOf.find({std::min(u, v), std::max(u, v)});
+      if (it != memberOf.end()) g.member = it->second;
+      g.sagittaMm = worst;
+      gaps.push_back(g);
+    }
+  }
+  std::stable_sort(gaps.begin(), gaps.end(),
+                   [](const EdgeGap& x, const EdgeGap& y) { return x.sagittaMm > y.sagittaMm; });
+  return gaps;
+}
 
 /// Writes every output into the staging directory and commits it.
 Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
@@ -214,6 +300,7 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     report.stepSeconds = since(t0);
   }
 
+  report.checks.edgeGaps = edgeGaps(model);
   if (options.clashes)
     checkClashes(model, parts.value(), options.stepOptions, failedPrototypes, options.clash,
                  report.checks);
@@ -261,7 +348,7 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
   if (options.schedules) {
     const auto t0 = std::chrono::steady_clock::now();
     in.files = report.files;
-    for (const char* f : {"schedule.csv", "schedule.json", "schedule.md", "checks.json"})
+    for (const char* f : {"frame.obj", "schedule.csv", "schedule.json", "schedule.md", "checks.json"})
       in.files.push_back(f);
     auto csv = scheduleCsvWithQuantities(in, fabrication::scheduleCsv(model));
     if (!csv) return csv.status();
@@ -272,6 +359,9 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
       report.files.push_back(f);
     report.scheduleSeconds = since(t0);
   }
+  // frame.obj of the parts as built (members between their hub facets, panels offset).
+  ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("frame.obj"), fabrication::frameObj(model)));
+  report.files.push_back("frame.obj");
   ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("checks.json"), checksJson(report.checks)));
   report.files.push_back("checks.json");
   ROTPATCH_RETURN_IF_ERROR(staging.commit(report.files));
@@ -284,9 +374,16 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
                                        const std::string& fabDir, const ExportOptions& options) {
   ROTPATCH_RETURN_IF_ERROR(validateExportOptions(options));
   if (!fs::is_directory(fabDir)) return Status::invalidInput(fabDir + ": not a directory");
-  ROTPATCH_RETURN_IF_ERROR(checkSectionFits(model, options.stepOptions.beamSection));
+  ExportOptions o = options;
+  ROTPATCH_RETURN_IF_ERROR(chooseSection(model, o));
+  ConnectionSummary summary;
+  const fabrication::FabricationModel connected =
+      connectedModel(model, o.stepOptions.beamSection, o.connection, &summary);
+  summary.section = o.stepOptions.beamSection;
+  summary.sectionFitted = !sameSection(o.stepOptions.beamSection, options.stepOptions.beamSection);
   Staging staging(fabDir);
-  auto report = exportStaged(model, options, staging);
+  auto report = exportStaged(connected, o, staging);
+  if (report) report->connection = summary;
   if (!report) return staging.scrub(report.status());
   return report;
 }
@@ -307,7 +404,8 @@ Result<ExportReport> fabricateAndExport(const std::string& input, const std::str
   if (!in) return in.status();
   auto model = fabrication::fabricate(in.value(), fabricationOptions);
   if (!model) return model.status();
-  ROTPATCH_RETURN_IF_ERROR(checkSectionFits(model.value(), exportOptions.stepOptions.beamSection));
+  ExportOptions o = exportOptions;
+  ROTPATCH_RETURN_IF_ERROR(chooseSection(model.value(), o));
   ROTPATCH_RETURN_IF_ERROR(fabrication::writeFabrication(outDir, model.value()));
   return exportFabrication(model.value(), outDir, exportOptions);
 }

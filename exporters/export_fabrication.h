@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "exporters/clash_check.h"
+#include "exporters/connection_model.h"
 #include "exporters/cutting_sheets.h"
 #include "exporters/export_checks.h"
 #include "exporters/gltf_view.h"
@@ -31,6 +32,11 @@ struct ExportOptions {
   CuttingSheetOptions sheets;     ///< --sheet, --spacing, --material, --thickness
   StepOptions stepOptions;        ///< --ap242, --beam-section, --panel-thickness
   StepColumnOptions stepColumns;  ///< assembly.step: parts nested in patch columns
+  ConnectionOptions connection;   ///< hubs, member setbacks, panel bearing
+  /// When stepOptions.beamSection does not fit (checkSectionFits), export with the largest
+  /// standard section no larger that does (connection_model.h) instead of refusing it; the CLI
+  /// sets this unless --beam-section is given.
+  bool fitSection = true;
   bool clashes = true;            ///< the clash check (checks.json)
   ClashOptions clash;
 };
@@ -50,16 +56,23 @@ struct ExportReport {
   /// Parts that could not be built (left out, the rest written), clashes, edge gaps; also in
   /// FABDIR/checks.json.
   ExportChecks checks;
+  ConnectionSummary connection;  ///< the connection model's figures
 };
 
 /// Checks the options (one line naming the option on failure, kInvalidInput).
 Status validateExportOptions(const ExportOptions& options);
 
-/// Checks the section against the model before anything is built: a section in which the end
-/// cuts of some beam or web would cross (within the section's circumscribed circle, so a little
-/// on the safe side) is refused (kInvalidInput, one line naming --beam-section, the member and
-/// the largest section of the same proportions that fits). Short members that can be built pass.
-Status checkSectionFits(const fabrication::FabricationModel& model, const BeamSection& section);
+/// Checks the section against the model before anything is built: a section whose hubs
+/// (connection_model.h) leave less than 1 mm of some member between its end cuts is refused
+/// (kInvalidInput, one line naming --beam-section, the member and the largest section of the same
+/// proportions that fits; or --node-setback when no section fits).
+Status checkSectionFits(const fabrication::FabricationModel& model, const ExportOptions& options);
+
+/// checkSectionFits, and with options.fitSection a section that does not fit replaced by the
+/// largest standard section no larger that fits (options.stepOptions.beamSection updated; the
+/// refusal of checkSectionFits when none fits). Sets options.connection.hubRadiusMm from
+/// options.stepOptions.hubRadiusMm when it is 0.
+Status chooseSection(const fabrication::FabricationModel& model, ExportOptions& options);
 
 /// Writes the outputs of `model` into fabDir (which must exist). On failure nothing of this
 /// export is left in fabDir.

@@ -149,7 +149,10 @@ MeshData classMesh(const fabrication::FabricationModel& model,
       mesh = memberMesh(model.members[part.element], L, options.section);
       break;
     case PartKind::kNode:
-      mesh = sphereMesh(L.point(model.nodes[part.element].position), hub);
+      mesh = sphereMesh(L.point(model.nodes[part.element].position),
+                        model.nodes[part.element].hubRadiusMm > 0
+                            ? model.nodes[part.element].hubRadiusMm
+                            : hub);
       break;
   }
   return mesh;

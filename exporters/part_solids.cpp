@@ -12,9 +12,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// A convex polyhedron {x : n_k . (x - c) <= h}: per plane its face polygon (counter-clockwise
 /// seen from outside), empty for planes that touch it in less than a face.
-Status convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals, double h,
-                        std::vector<std::vector<Vec3>>& faces) {
+Status convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals,
+                        const std::vector<double>& dist, std::vector<std::vector<Vec3>>& faces) {
   const size_t P = normals.size();
+  const double h = *std::max_element(dist.begin(), dist.end());
   const double eps = 1e-9 * h;
   std::vector<Vec3> verts;
   for (size_t i = 0; i < P; ++i)
@@ -25,9 +26,9 @@ Status convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals, double 
         A.row(1) = normals[j];
         A.row(2) = normals[k];
         if (std::abs(A.determinant()) < 1e-9) continue;
-        const Vec3 x = A.inverse() * Vec3(h, h, h);
+        const Vec3 x = A.inverse() * Vec3(dist[i], dist[j], dist[k]);
         bool inside = true;
-        for (size_t q = 0; q < P && inside; ++q) inside = normals[q].dot(x) <= h + eps;
+        for (size_t q = 0; q < P && inside; ++q) inside = normals[q].dot(x) <= dist[q] + eps;
         if (!inside) continue;
         if (x.norm() > 100.0 * h) return Status::invalidInput("the node's hub is unbounded");
         bool known = false;
@@ -39,7 +40,7 @@ Status convexPolyhedron(const Vec3& c, const std::vector<Vec3>& normals, double 
   for (size_t q = 0; q < P; ++q) {
     std::vector<Vec3> on;
     for (const Vec3& v : verts)
-      if (std::abs(normals[q].dot(v) - h) <= 1e3 * eps) on.push_back(v);
+      if (std::abs(normals[q].dot(v) - dist[q]) <= 1e3 * eps) on.push_back(v);
     if (on.size() < 3) continue;
     Vec3 m = Vec3::Zero();
     for (const Vec3& v : on) m += v;
@@ -94,13 +95,48 @@ Result<NodeHub> nodeHub(const StepPrototype& p, const StepOptions& o) {
   const double rho =
       0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
                                                         : std::min(sec.widthMm, sec.heightMm));
-  const double h = o.hubRadiusMm > 0 ? o.hubRadiusMm : 0.75 * sec.size() + 10.0;
+  const double h = p.hubRadiusMm > 0   ? p.hubRadiusMm
+                   : o.hubRadiusMm > 0 ? o.hubRadiusMm
+                                       : 0.75 * sec.size() + 10.0;
   const double scale = std::min(0.5, 0.98 * h * std::tan(0.5 * minAngle) / rho);
   if (scale < 0.02) return Status::invalidInput("two members of the node are too close for stubs");
   hub.facetDistanceMm = h;
-  hub.spigotLengthMm = o.stubLengthMm > 0 ? o.stubLengthMm : 0.5 * h;
+  hub.spigotLengthMm = p.spigotLengthMm > 0 ? p.spigotLengthMm
+                       : o.stubLengthMm > 0 ? o.stubLengthMm
+                                            : 0.5 * h;
   hub.spigotRadiusMm = scale * rho;
-  ROTPATCH_RETURN_IF_ERROR(convexPolyhedron(hub.centre, hub.facetNormals, h, hub.facets));
+  std::vector<double> dist(hub.facetNormals.size(), h);
+  if (p.hubRadiusMm > 0) {
+    // The connection model's hubs are tight: each closing facet touches the members' sections
+    // where they meet their facets (a section's support in the facet's direction, its z along the
+    // node normal made normal to the member), never beyond h. A hub then stays under its panels
+    // and clear of its neighbours' hubs.
+    const double hw = 0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
+                                                                          : sec.widthMm);
+    const double hh = 0.5 * (sec.shape == BeamSection::Shape::kCircular ? sec.diameterMm
+                                                                          : sec.heightMm);
+    for (size_t q = dirs.size(); q < dist.size(); ++q) {
+      const Vec3& m = hub.facetNormals[q];
+      double reach = 0.0;
+      for (const Vec3& d : dirs) {
+        Vec3 z = n - n.dot(d) * d;
+        z = z.norm() > 1e-6 ? Vec3(z.normalized()) : d.unitOrthogonal();
+        const Vec3 y = z.cross(d);
+        const Vec3 u = m - m.dot(d) * d;
+        const double support = sec.shape == BeamSection::Shape::kCircular
+                                   ? hw * u.norm()
+                                   : hw * std::abs(u.dot(y)) + hh * std::abs(u.dot(z));
+        reach = std::max(reach, h * d.dot(m) + support);
+      }
+      dist[q] = std::min(h, std::max(reach * 1.001, 0.1 * h));
+    }
+  }
+  // The connection model's caps: the hub's top cut to the undersides of its panels.
+  for (size_t k = 0; k < p.hubCapNormals.size() && k < p.hubCapDistancesMm.size(); ++k) {
+    hub.facetNormals.push_back(p.hubCapNormals[k].normalized());
+    dist.push_back(p.hubCapDistancesMm[k]);
+  }
+  ROTPATCH_RETURN_IF_ERROR(convexPolyhedron(hub.centre, hub.facetNormals, dist, hub.facets));
   for (size_t k = 0; k < dirs.size(); ++k)
     if (hub.facets[k].empty())
       return Status::invalidInput("a member's facet is missing from the hub");
@@ -187,13 +223,27 @@ Result<std::array<std::vector<Vec3>, 2>> memberPrism(const StepPrototype& p,
 }
 
 std::vector<Vec3> panelGrid(const StepPrototype& p, int n) {
-  const auto& s = p.panel;
-  if (s.corners.size() != 4) return s.corners;
+  if (p.panel.corners.size() != 4) return p.panel.corners;
+  fabrication::PanelSurface s = p.panel;
+  s.offsetMm = 0.0;
   std::vector<Vec3> g;
   g.reserve(static_cast<size_t>((n + 1) * (n + 1)));
   for (int b = 0; b <= n; ++b)
     for (int a = 0; a <= n; ++a) g.push_back(s.point(static_cast<double>(a) / n, static_cast<double>(b) / n));
-  return g;
+  if (p.panel.offsetMm == 0.0) return g;
+  // The offset along the surface normal turned to the front (as the STEP offset surface).
+  std::vector<Vec3> out(g.size());
+  auto at = [&](int a, int b) { return g[static_cast<size_t>(b * (n + 1) + a)]; };
+  for (int b = 0; b <= n; ++b)
+    for (int a = 0; a <= n; ++a) {
+      const Vec3 du = at(std::min(a + 1, n), b) - at(std::max(a - 1, 0), b);
+      const Vec3 dv = at(a, std::min(b + 1, n)) - at(a, std::max(b - 1, 0));
+      Vec3 nrm = du.cross(dv);
+      if (nrm.dot(p.panelFront) < 0) nrm = -nrm;
+      out[static_cast<size_t>(b * (n + 1) + a)] =
+          at(a, b) + (nrm.norm() > 0 ? Vec3(p.panel.offsetMm * nrm.normalized()) : Vec3::Zero());
+    }
+  return out;
 }
 
 }  // namespace rotpatch::exporters

@@ -90,6 +90,12 @@ Result<StepPrototype> classPrototype(const fabrication::FabricationModel& model,
       p.kind = StepShapeKind::kNode;
       p.nodePosition = f.point(n.position);
       p.nodeNormal = f.vector(n.normal).normalized();
+      p.hubRadiusMm = n.hubRadiusMm;
+      p.spigotLengthMm = n.spigotLengthMm;
+      for (size_t k = 0; k < n.capNormals.size() && k < n.capDistancesMm.size(); ++k) {
+        p.hubCapNormals.push_back(f.vector(n.capNormals[k]).normalized());
+        p.hubCapDistancesMm.push_back(n.capDistancesMm[k]);
+      }
       for (int mi : n.members) {
         if (mi < 0 || mi >= static_cast<int>(model.members.size()))
           return Status::invalidInput("node " + part.id + ": a member index out of range");

@@ -24,6 +24,7 @@
 #include <GeomAPI_PointsToBSplineSurface.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
+#include <Geom_OffsetSurface.hxx>
 #include <Geom_SurfaceOfRevolution.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
@@ -134,6 +135,17 @@ TopoDS_Face makeFace(const Handle(Geom_Surface) & s, double u0, double u1, doubl
   return orientTo(mk.Face(), s, u0, u1, v0, v1, front);
 }
 
+/// The surface offset by d toward `front` (the surface itself for d = 0).
+Handle(Geom_Surface) offsetToFront(const Handle(Geom_Surface) & s, double u0, double u1, double v0,
+                                   double v1, double d, const Vec3& front) {
+  if (d == 0.0) return s;
+  gp_Pnt p;
+  gp_Vec du, dv;
+  s->D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), p, du, dv);
+  const double sign = du.Crossed(dv).Dot(vec(front)) < 0 ? -1.0 : 1.0;
+  return new Geom_OffsetSurface(s, sign * d);
+}
+
 /// Shrinks [a0, a1] at both ends by the parameter lengths that correspond to `d` mm at the
 /// given speeds (mm per parameter unit).
 void shrink(double& a0, double& a1, double d, double speed0, double speed1) {
@@ -176,7 +188,8 @@ TopoDS_Shape panelShape(const StepPrototype& p, const StepOptions& o) {
           new Geom_SurfaceOfRevolution(c, gp_Ax1(pnt(s.axisPoint), dir(patch.axisDir)));
       double t0 = patch.angle(umin), t1 = patch.angle(umax);
       if (t0 > t1) std::swap(t0, t1);
-      face = makeFace(rev, t0, t1, vmin, vmax, p.panelFront);
+      face = makeFace(offsetToFront(rev, t0, t1, vmin, vmax, s.offsetMm, p.panelFront), t0, t1,
+                      vmin, vmax, p.panelFront);
       break;
     }
     case PanelSurfaceType::kBilinear: {
@@ -223,7 +236,8 @@ TopoDS_Shape panelShape(const StepPrototype& p, const StepOptions& o) {
         shrink(u0, u1, p.panelInsetMm, a0, a1);
         shrink(v0, v1, p.panelInsetMm, b0, b1);
       }
-      face = makeFace(b, u0, u1, v0, v1, p.panelFront);
+      face = makeFace(offsetToFront(b, u0, u1, v0, v1, s.offsetMm, p.panelFront), u0, u1, v0, v1,
+                      p.panelFront);
       break;
     }
     case PanelSurfaceType::kPlanar: {

@@ -73,6 +73,13 @@ struct StepPrototype {
   Vec3 nodePosition = Vec3::Zero();
   Vec3 nodeNormal = Vec3::UnitZ();
   std::vector<Vec3> nodeDirections;
+  /// The hub's member facets at this distance, mm (0: StepOptions::hubRadiusMm); when set, the
+  /// hub is capped along +-nodeNormal where the members' sections end (connection_model.h).
+  double hubRadiusMm = 0.0;
+  double spigotLengthMm = 0.0;  ///< 0: StepOptions::stubLengthMm
+  /// Planes cutting the hub's top to its panels' undersides (Node::capNormals), local frame.
+  std::vector<Vec3> hubCapNormals;
+  std::vector<double> hubCapDistancesMm;
 };
 
 /// One part in the assembly: the prototype and the proper rigid motion that takes it there.

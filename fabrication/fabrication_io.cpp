@@ -331,6 +331,15 @@ std::string modelJson(const FabricationModel& model) {
   return j.dump(1) + "\n";
 }
 
+std::string join(const std::vector<double>& v, double factor = 1.0) {
+  std::ostringstream s;
+  s << std::setprecision(10);
+  for (size_t i = 0; i < v.size(); ++i) s << (i ? ";" : "") << v[i] * factor;
+  return s.str();
+}
+
+}  // namespace
+
 std::string frameObj(const FabricationModel& model) {
   std::ostringstream s;
   s << std::setprecision(17);
@@ -376,9 +385,18 @@ std::string frameObj(const FabricationModel& model) {
           break;
         }
         default: {
+          // The member's axis between its end cuts.
           const Member& mem = model.members[p.element];
-          const int a = vertex(mem.ends[0]);
-          const int b = vertex(mem.ends[1]);
+          const Vec3 d = mem.ends[1] - mem.ends[0];
+          Vec3 at[2] = {mem.ends[0], mem.ends[1]};
+          for (int e = 0; e < 2; ++e) {
+            const Vec3& n = mem.endCuts[e].normal;
+            const double c = d.dot(n);
+            if (std::abs(c) > 1e-12 * d.norm() * n.norm())
+              at[e] = mem.ends[e] + ((mem.endCuts[e].point - mem.ends[e]).dot(n) / c) * d;
+          }
+          const int a = vertex(at[0]);
+          const int b = vertex(at[1]);
           s << "l " << a << " " << b << "\n";
           break;
         }
@@ -387,15 +405,6 @@ std::string frameObj(const FabricationModel& model) {
   }
   return s.str();
 }
-
-std::string join(const std::vector<double>& v, double factor = 1.0) {
-  std::ostringstream s;
-  s << std::setprecision(10);
-  for (size_t i = 0; i < v.size(); ++i) s << (i ? ";" : "") << v[i] * factor;
-  return s.str();
-}
-
-}  // namespace
 
 std::string scheduleCsv(const FabricationModel& model) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;

@@ -17,6 +17,11 @@ Status writeFabrication(const std::string& dir, const FabricationModel& model);
 /// one written (up to the 17 significant digits of the files). Errors name the file.
 Result<FabricationModel> loadFabrication(const std::string& dir);
 
+/// FABDIR/frame.obj: per class a group; panels as faces (curved ones as 4 x 4 quads), nodes as
+/// points, members as lines along their axes between their end cuts (node to node when the cuts
+/// are at the nodes); mm.
+std::string frameObj(const FabricationModel& model);
+
 /// The schedule (one CSV row per class: kind, class, count, key dimensions in mm).
 std::string scheduleCsv(const FabricationModel& model);
 

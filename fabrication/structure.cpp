@@ -83,6 +83,18 @@ Vec3 PanelSurface::point(double s, double t) const {
     for (const auto& p : corners) c += p;
     return corners.empty() ? c : Vec3(c / static_cast<double>(corners.size()));
   }
+  if (offsetMm != 0.0 && (type == PanelSurfaceType::kRotational || type == PanelSurfaceType::kGrid)) {
+    // The base surface's front normal from central differences (corners are counter-clockwise
+    // seen from the front, so ds x dt points to the front).
+    PanelSurface base = *this;
+    base.offsetMm = 0.0;
+    const double h = 1e-4;
+    const double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
+    const double t0 = std::max(0.0, t - h), t1 = std::min(1.0, t + h);
+    const Vec3 n = (base.point(s1, t) - base.point(s0, t)).cross(base.point(s, t1) - base.point(s, t0));
+    const Vec3 p = base.point(s, t);
+    return n.norm() > 0 ? Vec3(p + offsetMm * n.normalized()) : p;
+  }
   const double w0 = (1 - s) * (1 - t), w1 = s * (1 - t), w2 = s * t, w3 = (1 - s) * t;
   switch (type) {
     case PanelSurfaceType::kRotational: {
@@ -93,6 +105,8 @@ Vec3 PanelSurface::point(double s, double t) const {
              geometry::rotationAbout(axisDir, theta) * (profile.eval(uv.y()) - axisPoint);
     }
     case PanelSurfaceType::kGrid: {
+      if (gridSize < 2 || grid.size() != static_cast<size_t>(gridSize) * gridSize)
+        return w0 * corners[0] + w1 * corners[1] + w2 * corners[2] + w3 * corners[3];
       const int n = gridSize - 1;
       const double x = std::clamp(s, 0.0, 1.0) * n, y = std::clamp(t, 0.0, 1.0) * n;
       const int a = std::min(n - 1, static_cast<int>(x)), b = std::min(n - 1, static_cast<int>(y));

@@ -72,10 +72,14 @@ struct PanelSurface {
   // kGrid
   int gridSize = 0;
   std::vector<Vec3> grid;  ///< mm, gridSize^2 points
+  /// kRotational and kGrid: the surface offset by this much along its front normal, mm. Set by
+  /// the exporters' connection model (panels on their supports), never stored in FABDIR.
+  double offsetMm = 0.0;
 
   /// The point at bilinear parameter (s, t) in [0, 1]^2 of the corners (quads only; for
   /// kRotational the patch point at the bilinear interpolation of cornerUV, for kGrid bilinear
-  /// interpolation of the grid).
+  /// interpolation of the grid, of the corners when the grid is missing; with offsetMm, moved
+  /// that far along the surface's front normal).
   Vec3 point(double s, double t) const;
 };
 
@@ -108,6 +112,15 @@ struct Node {
   /// order about `normal`.
   std::vector<int> members;
   bool boundary = false;  ///< on the boundary of the mesh (top nodes)
+  /// Distance of the hub's member facets from the node, mm; 0: not modelled. Set by the
+  /// exporters' connection model, never stored in FABDIR.
+  double hubRadiusMm = 0.0;
+  /// Length of the hub's spigots, mm; 0: the default (half the hub radius). Set like hubRadiusMm.
+  double spigotLengthMm = 0.0;
+  /// Planes that cut the hub's top to the undersides of the panels at the node: the hub keeps
+  /// to capNormals[k] . (x - position) <= capDistancesMm[k]. Set like hubRadiusMm.
+  std::vector<Vec3> capNormals;
+  std::vector<double> capDistancesMm;
 };
 
 /// The cut plane at one end of a member: points x with (x - point) . normal = 0; `normal` points

@@ -1,6 +1,7 @@
 #include "fabrication/verify.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -160,6 +161,45 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
   return rep;
 }
 
+namespace {
+
+/// The clashes and the parts not built that `rotpatch export` recorded in FABDIR/checks.json (if
+/// it was exported), as violations: the first few one by one, then their number.
+void addExportChecks(const std::string& dir, VerificationReport& rep) {
+  const std::string path = (std::filesystem::path(dir) / "checks.json").string();
+  std::ifstream in(path);
+  if (!in) return;
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception&) {
+    rep.violations.push_back({"", "", path + ": not valid JSON"});
+    return;
+  }
+  constexpr size_t kListed = 20;
+  const auto pairs = j.value("pairs", nlohmann::json::array());
+  for (size_t k = 0; k < pairs.size() && k < kListed; ++k) {
+    const auto& p = pairs[k];
+    char depth[32];
+    std::snprintf(depth, sizeof depth, "%.1f", p.value("depth_mm", 0.0));
+    rep.violations.push_back({"", p.value("a", std::string()),
+                              "clash: " + p.value("a", std::string()) + " and " +
+                                  p.value("b", std::string()) + " overlap by " + depth +
+                                  " mm (checks.json)"});
+  }
+  if (pairs.size() > kListed)
+    rep.violations.push_back({"", "",
+                              "clash: " + std::to_string(pairs.size() - kListed) +
+                                  " more pairs of parts overlap (checks.json)"});
+  for (const auto& f : j.value("failures", nlohmann::json::array()))
+    rep.violations.push_back({f.value("class", std::string()), "",
+                              "class " + f.value("class", std::string()) +
+                                  ": not built by the export (" + f.value("reason", std::string()) +
+                                  ")"});
+}
+
+}  // namespace
+
 Result<VerificationReport> verifyFabrication(const std::string& dir) {
   const std::string partsPath = (std::filesystem::path(dir) / "parts.json").string();
   nlohmann::json j;
@@ -205,6 +245,7 @@ Result<VerificationReport> verifyFabrication(const std::string& dir) {
   } else {
     rep.violations.push_back({"", "", partsPath + ": no \"totals\""});
   }
+  addExportChecks(dir, rep);
   return rep;
 }
 

@@ -43,7 +43,9 @@ double checkPlacement(const std::vector<Vec3>& prototype, const std::vector<Vec3
 /// Verifies a FABDIR written by `rotpatch fabricate`: the recorded counts in parts.json (each
 /// class's `count` against its members, `totals` per kind against the parts and against the sum
 /// of the class counts), then verifyCongruence on the model read back by loadFabrication.
-/// An unreadable or malformed directory is an error (kInvalidInput naming the file).
+/// When the directory was exported, the clashes and the parts not built recorded in checks.json
+/// are violations too. An unreadable or malformed directory is an error (kInvalidInput naming the
+/// file).
 Result<VerificationReport> verifyFabrication(const std::string& dir);
 
 }  // namespace rotpatch::fabrication

@@ -61,6 +61,8 @@ gtest_discover_tests(fabrication_tests DISCOVERY_TIMEOUT 60)
 
 find_program(ROTPATCH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_executable(exporters_tests
+  exporters/clash_check_test.cpp
+  exporters/connection_model_test.cpp
   exporters/dxf_writer_test.cpp
   exporters/export_fabrication_test.cpp
   exporters/flat_pattern_test.cpp

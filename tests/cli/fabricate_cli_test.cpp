@@ -183,3 +183,59 @@ TEST(CliFabricate, SameInputSameFiles) {
 
 }  // namespace
 }  // namespace rotpatch
+
+namespace rotpatch {
+namespace {
+
+// Issue 20: a depth in mm that is a slip of units is refused before any fabrication work, with
+// the smallest depth accepted, in one line naming neither a staging path nor a later stage.
+TEST(CliFabricate, RefusesADepthBelowATenthOfThePanelSize) {
+  testing::TempDir tmp;
+  writeRun(tmp.file("run"));
+  auto r = testing::runCommand(
+      cli() + " fabricate run --out fab --units m --frame square --depth 1.5", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_EQ(testing::lineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--depth 1.5 mm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("use at least"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(".export-"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("fab")));
+  // The smallest depth it names is accepted.
+  const size_t at = r.err.find("use at least ") + 13;
+  const std::string least = r.err.substr(at, r.err.find(' ', at) - at);
+  r = testing::runCommand(cli() + " fabricate run --out fab --units m --frame square --depth " + least,
+                          tmp.path().string());
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace rotpatch
+
+namespace rotpatch {
+namespace {
+
+// Issue 20: verify fails on the clashes and the parts not built that the export recorded.
+TEST(CliFabricate, VerifyFailsOnRecordedClashes) {
+  testing::TempDir tmp;
+  writeRun(tmp.file("run"));
+  auto r = testing::runCommand(cli() + " fabricate run --out fab --units m", tmp.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = testing::runCommand(cli() + " export fab --step", tmp.path().string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string checks = testing::readText(tmp.file("fab/checks.json"));
+  EXPECT_NE(checks.find("\"clashes\": 0"), std::string::npos) << checks.substr(0, 400);
+  r = testing::runCommand(cli() + " verify fab", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+  {
+    std::ofstream out(tmp.file("fab/checks.json"));
+    out << R"({"failed_parts": 0, "failures": [], "clashes": 1,
+               "pairs": [{"a": "B-1-1", "b": "P-1-1", "depth_mm": 12.5}]})";
+  }
+  r = testing::runCommand(cli() + " verify fab", tmp.path().string());
+  EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("B-1-1 and P-1-1 overlap by 12.5 mm"), std::string::npos)
+      << r.out << r.err;
+}
+
+}  // namespace
+}  // namespace rotpatch

@@ -49,16 +49,18 @@ TEST(CliReport, FabricatedRunGetsSheetPreviewsAndAReport) {
   EXPECT_NE(html.find("Fabrication schedule"), std::string::npos);
   EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos);
   EXPECT_NE(html.find("Input <code>" + mesh + "</code>"), std::string::npos);
-  // The same canopy read as millimetres: members of about 1.5 mm under 60 x 120 mm sections.
-  // Their end cuts do not cross (the seams are smooth), so the parts can be built and are
-  // written, but they overlap: checks.json lists the clashes.
+  // The same canopy read as millimetres: members of about 1.5 mm. Members stop at hubs of at
+  // least 10 mm, so no section fits: refused (exit 2) in one line that names the shortest member
+  // and points at the units, and nothing of the fabrication is written.
   CommandResult mm = testing::runCommand(cli() + " --quiet run " + mesh +
                                              " --out mm --fabricate --edge-length 1.5 --tolerance 0",
                                          dir.path().string());
-  ASSERT_EQ(mm.exitCode, 0) << mm.err;
-  const auto checks = nlohmann::json::parse(testing::readText(dir.file("mm/fab/checks.json")));
-  EXPECT_GT(checks["clashes"].get<int>(), 0);
-  EXPECT_EQ(checks["clashes"].get<size_t>(), checks["pairs"].size());
+  EXPECT_EQ(mm.exitCode, 2) << mm.err;
+  EXPECT_EQ(testing::lineCount(mm.err), 1) << mm.err;
+  EXPECT_NE(mm.err.find("no standard section fits the shortest member"), std::string::npos)
+      << mm.err;
+  EXPECT_NE(mm.err.find("check --units"), std::string::npos) << mm.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("mm/fab/checks.json")));
   // Quiet: no progress, no summary.
   CommandResult q = testing::runCommand(cli() + " --quiet run " + mesh + " --out quiet", dir.path().string());
   ASSERT_EQ(q.exitCode, 0) << q.err;

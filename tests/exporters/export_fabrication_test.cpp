@@ -12,6 +12,9 @@
 #include <map>
 #include <set>
 
+#include <Geom_OffsetSurface.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+
 #include "fabrication/fabrication_io.h"
 #include "tests/exporters/export_fixture.h"
 #include "tests/exporters/exporters_test_support.h"
@@ -204,8 +207,14 @@ TEST(ExportFabrication, BeamAndNodeSheetsListEveryClass) {
         ASSERT_GE(row.size(), 7u);
         EXPECT_EQ(row[2], count);
         EXPECT_NEAR(std::stod(row[3]), c.dimensions.length, 0.05) << c.id << " length";
-        EXPECT_NEAR(std::stod(row[5]), c.dimensions.endAngles[0] * 180 / M_PI, 0.005);
-        EXPECT_NEAR(std::stod(row[6]), c.dimensions.endAngles[1] * 180 / M_PI, 0.005);
+        // The connection model: members stop at the hub facets, cut square (end angles 0), the
+        // cut length node to node less both hub radii (one radius for the structure).
+        const double h = e.report.connection.maxHubRadiusMm;
+        EXPECT_EQ(e.report.connection.minHubRadiusMm, h);
+        EXPECT_GT(h, 0.0);
+        EXPECT_NEAR(std::stod(row[4]), c.dimensions.length - 2 * h, 0.05) << c.id << " cut";
+        EXPECT_EQ(std::stod(row[5]), 0.0);
+        EXPECT_EQ(std::stod(row[6]), 0.0);
       } else {
         ASSERT_GE(row.size(), 4u);
         EXPECT_EQ(row[1], count);
@@ -235,11 +244,22 @@ TEST(ExportFabrication, ClassStepFilesAreExactPrototypes) {
     if (c.kind == fabrication::PartKind::kPanel) {
       const auto& panel = m.panels[m.parts[c.prototypePart].element];
       ASSERT_EQ(types.size(), 1u);
+      // Curved panels are the exact offset of their surface by the connection model's panel
+      // offset (on their supports, off the node-centre surface).
+      TopExp_Explorer face(f.products[0].shape, TopAbs_FACE);
+      ASSERT_TRUE(face.More());
+      Handle(Geom_Surface) g = BRep_Tool::Surface(TopoDS::Face(face.Current()));
+      while (!g.IsNull() && g->IsKind(STANDARD_TYPE(Geom_RectangularTrimmedSurface)))
+        g = Handle(Geom_RectangularTrimmedSurface)::DownCast(g)->BasisSurface();
+      auto offset = Handle(Geom_OffsetSurface)::DownCast(g);
+      ASSERT_FALSE(offset.IsNull()) << types[0];
+      EXPECT_NEAR(std::abs(offset->Offset()), e.report.connection.panelOffsetMm, 1e-9);
+      const std::string basis = offset->BasisSurface()->DynamicType()->Name();
       if (panel.surface.type == fabrication::PanelSurfaceType::kRotational) {
-        EXPECT_EQ(types[0], "Geom_SurfaceOfRevolution");
+        EXPECT_EQ(basis, "Geom_SurfaceOfRevolution");
         ++revolutions;
       } else {
-        EXPECT_EQ(types[0], "Geom_BSplineSurface");
+        EXPECT_EQ(basis, "Geom_BSplineSurface");
         grids += panel.surface.type == fabrication::PanelSurfaceType::kGrid;
       }
     } else {
@@ -539,6 +559,80 @@ TEST(ExportFabrication, BadOptionsWriteNothing) {
   EXPECT_EQ(dir.entries(), before);
   auto missing = exportFabricationDirectory(dir.file("nowhere"));
   EXPECT_EQ(missing.status().code(), ErrorCode::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace rotpatch::exporters
+
+namespace rotpatch::exporters {
+namespace {
+
+// Issue 20, exports never fail whole: a class whose solid cannot be built is listed with its
+// parts and the reason, its file and instances are left out, and everything else is written.
+TEST(ExportFabrication, APartThatCannotBeBuiltIsListedAndTheRestWritten) {
+  testing::ModelSpec spec;
+  spec.panels = fabrication::PanelType::kBilinear;
+  auto model = testing::specModel(spec);
+  int broken = -1;
+  for (size_t ci = 0; ci < model.classes.size() && broken < 0; ++ci)
+    if (model.classes[ci].kind == fabrication::PartKind::kPanel) broken = static_cast<int>(ci);
+  ASSERT_GE(broken, 0);
+  const auto& cls = model.classes[broken];
+  auto& surface = model.panels[model.parts[cls.prototypePart].element].surface;
+  surface.type = fabrication::PanelSurfaceType::kGrid;  // a grid panel without its grid
+  surface.gridSize = 3;
+  surface.grid.clear();
+  TempDir dir;
+  ExportOptions o;
+  o.dxf = false;
+  auto r = exportFabrication(model, dir.path().string(), o);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(r->checks.failures.size(), 1u);
+  EXPECT_EQ(r->checks.failures[0].classId, cls.id);
+  EXPECT_EQ(r->checks.failedParts(), cls.count());
+  EXPECT_NE(r->checks.failures[0].reason.find("grid"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path() / ("step/" + cls.id + ".step")));
+  const auto f = testing::readStep((dir.path() / "assembly.step").string());
+  ASSERT_TRUE(f.ok);
+  EXPECT_EQ(static_cast<int>(f.leaves.size()), static_cast<int>(model.parts.size()) - cls.count());
+  const json checks = readJson((dir.path() / "checks.json").string());
+  EXPECT_EQ(checks["failed_parts"], cls.count());
+  EXPECT_EQ(checks["failures"][0]["class"], cls.id);
+  EXPECT_TRUE(checks.contains("clashes"));
+  EXPECT_NE(testing::readText((dir.path() / "schedule.md").string()).find("Parts not built"),
+            std::string::npos);
+  // No staging directory is left and no message names one.
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".export-"), std::string::npos);
+}
+
+// Issue 20: a section whose hubs leave nothing of the shortest member is refused before anything
+// is built, with the largest section that fits, which is then accepted.
+TEST(ExportFabrication, RefusesASectionLargerThanTheShortestMember) {
+  testing::ModelSpec spec;
+  spec.panels = fabrication::PanelType::kBilinear;
+  const auto model = testing::specModel(spec);
+  TempDir dir;
+  ExportOptions o;
+  o.dxf = false;
+  o.fitSection = false;  // as with --beam-section given
+  o.stepOptions.beamSection.widthMm = 300;
+  o.stepOptions.beamSection.heightMm = 600;
+  auto r = exportFabrication(model, dir.path().string(), o);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().code(), ErrorCode::kInvalidInput);
+  const std::string m = r.status().message();
+  EXPECT_NE(m.find("--beam-section: rect:300x600"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos);
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "nothing written";
+  const size_t at = m.find("at most rect:") + 13;
+  ASSERT_NE(at, std::string::npos + 13) << m;
+  const double w = std::stod(m.substr(at)), h = std::stod(m.substr(m.find('x', at) + 1));
+  EXPECT_LT(w, 300);
+  o.stepOptions.beamSection.widthMm = w;
+  o.stepOptions.beamSection.heightMm = h;
+  auto ok = exportFabrication(model, dir.path().string(), o);
+  EXPECT_TRUE(ok) << ok.status().message();
 }
 
 }  // namespace

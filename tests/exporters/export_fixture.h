@@ -34,6 +34,7 @@ struct ModelSpec {
   bool transitionColumn = false;  ///< the last column of faces in a `transition` group
   fabrication::FrameType frame = fabrication::FrameType::kNone;
   double depthMm = 400.0;
+  bool diagonals = true;  ///< square frames: diagonal webs in the side faces
   fabrication::PanelType panels = fabrication::PanelType::kRotational;
   unsigned seed = 3;
 };
@@ -76,6 +77,7 @@ inline fabrication::FabricationOptions specOptions(const ModelSpec& spec) {
   o.depthMm = spec.frame == fabrication::FrameType::kNone ? 0.0 : spec.depthMm;
   o.panels = spec.panels;
   o.allowMirror = spec.allowMirror;
+  o.diagonals = spec.diagonals;
   return o;
 }
 
