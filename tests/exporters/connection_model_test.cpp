@@ -17,6 +17,7 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include "exporters/export_fabrication.h"
 #include "exporters/part_solids.h"
@@ -183,6 +184,53 @@ TEST(ConnectionModel, PanelsSitABearingAboveTheirMembers) {
   EXPECT_GE(extra, 0.0);
   EXPECT_NEAR(lo, bearing, 0.2) << "panels on their members, not in them";
   EXPECT_LT(hi, bearing + extra + 0.2);
+}
+
+// frame.obj is rewritten by the export from the same model: each member a line between its hub
+// facets (node to node less both hub radii), each bilinear panel its offset corners.
+TEST(ConnectionModel, FrameObjDrawsThePartsAsBuilt) {
+  testing::ModelSpec spec;
+  spec.panels = fabrication::PanelType::kBilinear;
+  const auto e = exportSpec(spec);
+  std::istringstream in(testing::readText((e->dir.path() / "frame.obj").string()));
+  std::vector<Vec3> v;
+  std::vector<double> lines;
+  std::vector<std::vector<int>> faces;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream l(line);
+    std::string tag;
+    l >> tag;
+    if (tag == "v") {
+      Vec3 p;
+      l >> p.x() >> p.y() >> p.z();
+      v.push_back(p);
+    } else if (tag == "l") {
+      int a = 0, b = 0;
+      l >> a >> b;
+      lines.push_back((v.at(b - 1) - v.at(a - 1)).norm());
+    } else if (tag == "f") {
+      faces.emplace_back();
+      for (int k; l >> k;) faces.back().push_back(k - 1);
+    }
+  }
+  const double h = e->report.connection.maxHubRadiusMm;
+  ASSERT_GT(h, 0.0);
+  std::vector<double> expected;
+  for (const auto& m : e->model.members) expected.push_back(m.length - 2 * h);
+  ASSERT_EQ(lines.size(), expected.size());
+  std::sort(lines.begin(), lines.end());
+  std::sort(expected.begin(), expected.end());
+  for (size_t k = 0; k < lines.size(); ++k) EXPECT_NEAR(lines[k], expected[k], 1e-6);
+  // Every panel corner of the file is a node lifted by the panel offset along its normal.
+  ASSERT_EQ(faces.size(), static_cast<size_t>(e->model.count(fabrication::PartKind::kPanel)));
+  const double t = e->report.connection.panelOffsetMm;
+  for (const auto& f : faces)
+    for (int k : f) {
+      double best = 1e300;
+      for (const auto& n : e->model.nodes)
+        best = std::min(best, (n.position + t * n.normal - v.at(k)).norm());
+      EXPECT_LT(best, 1e-6);
+    }
 }
 
 TEST(ConnectionModel, CurvedPanelEdgesReportTheirSagittaAgainstStraightMembers) {

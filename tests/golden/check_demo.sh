@@ -10,3 +10,5 @@ trap 'rm -rf "$work"' EXIT
 bash "$here/../../scripts/demo.sh" "$1" "$work/demo" > /dev/null 2>&1
 cd "$work/demo/run"
 sha256sum -c --quiet "$here/demo.sha256"
+# The connection model (issue 20): the demo's assembly has no clashes at the default tolerance.
+grep -q '"clashes": 0,' fab/checks.json || { echo "demo: fab/checks.json reports clashes" >&2; exit 1; }
