@@ -144,9 +144,11 @@ std::vector<ConvexPiece> prototypePieces(const StepPrototype& p, const StepOptio
       for (const auto& f : hub->facets)
         if (!f.empty()) faces.push_back(f);
       out.push_back(convexPiece(faces));
-      for (const Vec3& d : hub->directions)
-        out.push_back(spigotPiece(hub->centre + hub->facetDistanceMm * d, d, hub->spigotRadiusMm,
-                                  hub->spigotLengthMm));
+      for (size_t k = 0; k < hub->directions.size(); ++k) {
+        const Vec3& d = hub->directions[k];
+        out.push_back(spigotPiece(hub->centre + hub->facetDistanceMm * d + hub->spigotOffsets[k], d,
+                                  hub->spigotRadiusMm, hub->spigotLengthMm));
+      }
       break;
     }
     case StepShapeKind::kPanel: {
@@ -230,8 +232,8 @@ void checkClashes(const fabrication::FabricationModel& model, const StepParts& p
       return Vec3::Zero();
     const auto& m = model.members[mp.element];
     if (m.nodes[0] != np.element && m.nodes[1] != np.element) return Vec3::Zero();
-    const Vec3 other = m.nodes[0] == np.element ? m.ends[1] : m.ends[0];
-    return (other - model.nodes[np.element].position).normalized();
+    const int other = m.nodes[0] == np.element ? m.nodes[1] : m.nodes[0];
+    return (model.nodes[other].position - model.nodes[np.element].position).normalized();
   };
   std::vector<int> order(placed.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);

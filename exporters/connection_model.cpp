@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <array>
 #include <map>
 
 namespace rotpatch::exporters {
@@ -202,6 +203,76 @@ fabrication::FabricationModel connectedModel(const fabrication::FabricationModel
     m.endCuts[1].point = m.ends[1] - r1 * x;
     m.endCuts[1].normal = x;
     m.endAngles = {0.0, 0.0};
+  }
+  // Crossing diagonals (square frames: the two diagonals of a side face cross at its middle):
+  // each class of them moved along its sections' y by half the section's width plus half the
+  // bearing, so the two of a crossing pass each other (both run from the top layer down, so their
+  // y point opposite ways across the face); their spigots move with them.
+  {
+    const double sizeMm = section.size();
+    std::vector<int> webs;
+    double cell = 0;
+    for (size_t i = 0; i < out.members.size(); ++i)
+      if (out.members[i].kind == PartKind::kWeb) {
+        webs.push_back(static_cast<int>(i));
+        cell = std::max(cell, out.members[i].length);
+      }
+    std::vector<char> crossing(out.members.size(), 0);
+    if (cell > 0) {
+      std::map<std::array<long, 3>, std::vector<int>> grid;
+      auto key = [&](const Vec3& p) {
+        return std::array<long, 3>{static_cast<long>(std::floor(p.x() / cell)),
+                                   static_cast<long>(std::floor(p.y() / cell)),
+                                   static_cast<long>(std::floor(p.z() / cell))};
+      };
+      for (int i : webs)
+        grid[key(0.5 * (out.members[i].ends[0] + out.members[i].ends[1]))].push_back(i);
+      for (int i : webs) {
+        const auto& a = out.members[i];
+        const auto k = key(0.5 * (a.ends[0] + a.ends[1]));
+        for (long dx = -1; dx <= 1; ++dx)
+          for (long dy = -1; dy <= 1; ++dy)
+            for (long dz = -1; dz <= 1; ++dz) {
+              auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+              if (it == grid.end()) continue;
+              for (int j : it->second) {
+                if (j <= i) continue;
+                const auto& b = out.members[j];
+                if (a.nodes[0] == b.nodes[0] || a.nodes[0] == b.nodes[1] ||
+                    a.nodes[1] == b.nodes[0] || a.nodes[1] == b.nodes[1])
+                  continue;
+                // The closest points of the two axes, inside both and nearer than the section.
+                const Vec3 u = a.ends[1] - a.ends[0], v = b.ends[1] - b.ends[0];
+                const Vec3 w = a.ends[0] - b.ends[0];
+                const double A = u.dot(u), B = u.dot(v), C = v.dot(v), D = u.dot(w), E = v.dot(w);
+                const double den = A * C - B * B;
+                if (!(den > 1e-9 * A * C)) continue;
+                const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
+                if (sa <= 0.05 || sa >= 0.95 || sb <= 0.05 || sb >= 0.95) continue;
+                if (((a.ends[0] + sa * u) - (b.ends[0] + sb * v)).norm() >= 2 * sizeMm) continue;
+                crossing[i] = crossing[j] = 1;
+              }
+            }
+      }
+    }
+    const double aside = (section.shape == BeamSection::Shape::kCircular ? 0.5 * section.diameterMm
+                                                                          : 0.5 * section.widthMm) +
+                         0.5 * options.bearingMm;
+    for (const auto& c : out.classes) {
+      if (c.kind != PartKind::kWeb) continue;
+      bool any = false;
+      for (const auto& cm : c.members) any = any || crossing[out.parts[cm.part].element];
+      if (!any) continue;
+      for (const auto& cm : c.members) {
+        auto& m = out.members[out.parts[cm.part].element];
+        const Vec3 shift = aside * m.sectionFrame.col(1);
+        for (int e = 0; e < 2; ++e) {
+          m.ends[e] += shift;
+          m.endCuts[e].point += shift;
+        }
+        ++s.crossingMembers;
+      }
+    }
   }
   // Spigots: half the hub radius, shorter where a member is too short for the two spigots in it
   // (each at most 45 % of the member's cut length); the shortest of the node's class.

@@ -21,6 +21,10 @@
 //     its edge is the bearing (bilinear and planar panels: corners moved along the node normals,
 //     so edges stay straight above the members; rotational and smoothed panels: the exact offset
 //     surface);
+//   - crossing diagonals (the two of a square frame's side face) pass each other: every class
+//     with a member whose axis crosses another's is moved along its sections' y by half the
+//     section's width plus half the bearing (both run from the top layer down, so the two of a
+//     crossing move apart), its spigots with it;
 //   - hubs are cut to the undersides of their panels (a plane half the bearing below each
 //     panel's tangent plane at its corner), so a hub never reaches into the panels over it.
 // The fabrication stage's own end cuts (planes through the node normal at --node-setback) stay
@@ -45,6 +49,7 @@ struct ConnectionSummary {
   double panelOffsetMm = 0.0;
   double shortestClearMm = 0.0;  ///< smallest cut length of a member
   std::string shortestMember;    ///< its part id
+  int crossingMembers = 0;       ///< diagonals moved aside where they cross another
   BeamSection section;           ///< the section built
   bool sectionFitted = false;    ///< a standard section replaced one that did not fit
 };

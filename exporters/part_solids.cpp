@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace rotpatch::exporters {
 
@@ -71,6 +72,11 @@ Result<NodeHub> nodeHub(const StepPrototype& p, const StepOptions& o) {
     hub.directions.push_back(d.normalized());
   }
   const auto& dirs = hub.directions;
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    Vec3 off = k < p.nodeSpigotOffsets.size() ? p.nodeSpigotOffsets[k] : Vec3::Zero();
+    off -= off.dot(dirs[k]) * dirs[k];
+    hub.spigotOffsets.push_back(off);
+  }
   // One facet normal to each member at distance h, closed by facets along +-n and two tangent
   // directions where no member is near. h is large enough for each member's section to fit
   // inside its facet.
@@ -118,7 +124,8 @@ Result<NodeHub> nodeHub(const StepPrototype& p, const StepOptions& o) {
     for (size_t q = dirs.size(); q < dist.size(); ++q) {
       const Vec3& m = hub.facetNormals[q];
       double reach = 0.0;
-      for (const Vec3& d : dirs) {
+      for (size_t k = 0; k < dirs.size(); ++k) {
+        const Vec3& d = dirs[k];
         Vec3 z = n - n.dot(d) * d;
         z = z.norm() > 1e-6 ? Vec3(z.normalized()) : d.unitOrthogonal();
         const Vec3 y = z.cross(d);
@@ -126,7 +133,7 @@ Result<NodeHub> nodeHub(const StepPrototype& p, const StepOptions& o) {
         const double support = sec.shape == BeamSection::Shape::kCircular
                                    ? hw * u.norm()
                                    : hw * std::abs(u.dot(y)) + hh * std::abs(u.dot(z));
-        reach = std::max(reach, h * d.dot(m) + support);
+        reach = std::max(reach, h * d.dot(m) + hub.spigotOffsets[k].dot(m) + support);
       }
       dist[q] = std::min(h, std::max(reach * 1.001, 0.1 * h));
     }
@@ -140,6 +147,26 @@ Result<NodeHub> nodeHub(const StepPrototype& p, const StepOptions& o) {
   for (size_t k = 0; k < dirs.size(); ++k)
     if (hub.facets[k].empty())
       return Status::invalidInput("a member's facet is missing from the hub");
+  // Spigots moved aside with their members (crossing diagonals) stay inside their facets: the
+  // radius no more than 0.9 of the least distance of a spigot's axis from its facet's edges.
+  bool moved = false;
+  for (const Vec3& off : hub.spigotOffsets) moved = moved || off.norm() > 0;
+  if (moved) {
+    double room = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < dirs.size(); ++k) {
+      const Vec3 base = hub.centre + h * dirs[k] + hub.spigotOffsets[k];
+      const auto& f = hub.facets[k];
+      for (size_t i = 0; i < f.size(); ++i) {
+        const Vec3 e = f[(i + 1) % f.size()] - f[i];
+        const Vec3 left = dirs[k].cross(e);
+        if (!(left.norm() > 0)) continue;
+        room = std::min(room, (base - f[i]).dot(left.normalized()));
+      }
+    }
+    if (!(room > 0.02 * rho))
+      return Status::invalidInput("a member moved aside leaves its spigot off the hub's facet");
+    hub.spigotRadiusMm = std::min(hub.spigotRadiusMm, 0.9 * room);
+  }
   return hub;
 }
 

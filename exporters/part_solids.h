@@ -25,6 +25,9 @@ struct NodeHub {
   /// touches the hub in less than a face.
   std::vector<std::vector<Vec3>> facets;
   double facetDistanceMm = 0.0;  ///< distance of every facet from the centre (h)
+  /// Per member, the spigot's axis off the line centre + t * direction (StepPrototype::
+  /// nodeSpigotOffsets; zero vectors when not given).
+  std::vector<Vec3> spigotOffsets;
   double spigotRadiusMm = 0.0;
   double spigotLengthMm = 0.0;
 };

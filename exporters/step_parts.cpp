@@ -100,8 +100,15 @@ Result<StepPrototype> classPrototype(const fabrication::FabricationModel& model,
         if (mi < 0 || mi >= static_cast<int>(model.members.size()))
           return Status::invalidInput("node " + part.id + ": a member index out of range");
         const auto& m = model.members[mi];
-        const Vec3 other = m.nodes[0] == e ? m.ends[1] : m.ends[0];
+        const int end = m.nodes[0] == e ? 0 : 1;
+        const int otherNode = m.nodes[1 - end];
+        // The direction to the other node (a member moved aside stays parallel to it); the
+        // member's end relative to this node is where its spigot sits.
+        const Vec3 other = otherNode >= 0 && otherNode < static_cast<int>(model.nodes.size())
+                               ? model.nodes[otherNode].position
+                               : m.ends[1 - end];
         p.nodeDirections.push_back(f.vector(other - n.position).normalized());
+        p.nodeSpigotOffsets.push_back(f.vector(m.ends[end] - n.position));
       }
       break;
     }

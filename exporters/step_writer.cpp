@@ -383,7 +383,7 @@ TopoDS_Shape nodeShape(const StepPrototype& p, const StepOptions& o) {
     if (!hub[q].empty()) faces.push_back(polygonFace(hub[q]));
   for (size_t k = 0; k < dirs.size(); ++k) {
     const Vec3 d = dirs[k];
-    const Vec3 base = c + h * d;
+    const Vec3 base = c + h * d + nh.spigotOffsets[k];
     Vec3 z = n - n.dot(d) * d;
     if (z.norm() < 1e-6) z = d.unitOrthogonal();
     z.normalize();

@@ -77,6 +77,10 @@ struct StepPrototype {
   /// hub is capped along +-nodeNormal where the members' sections end (connection_model.h).
   double hubRadiusMm = 0.0;
   double spigotLengthMm = 0.0;  ///< 0: StepOptions::stubLengthMm
+  /// Per member, where its axis meets the hub relative to the member's own line through the node
+  /// (zero but for crossing diagonals moved aside by the connection model), local frame, mm: the
+  /// spigot sits there.
+  std::vector<Vec3> nodeSpigotOffsets;
   /// Planes cutting the hub's top to its panels' undersides (Node::capNormals), local frame.
   std::vector<Vec3> hubCapNormals;
   std::vector<double> hubCapDistancesMm;

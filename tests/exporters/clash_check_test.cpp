@@ -143,11 +143,12 @@ TEST(ClashCheck, ConnectionModelAssembliesDoNotClash) {
     bool diagonals;
   };
   for (const Case& k : {Case{fabrication::FrameType::kNone, true},
+                        Case{fabrication::FrameType::kSquare, true},
                         Case{fabrication::FrameType::kSquare, false},
                         Case{fabrication::FrameType::kDiagonal, true}})
     for (auto panels : {fabrication::PanelType::kBilinear, fabrication::PanelType::kRotational}) {
       SCOPED_TRACE(std::string(fabrication::frameTypeName(k.frame)) + " " +
-                   fabrication::panelTypeName(panels));
+                   fabrication::panelTypeName(panels) + (k.diagonals ? "" : " no diagonals"));
       testing::ModelSpec spec;
       spec.frame = k.frame;
       spec.diagonals = k.diagonals;
@@ -162,45 +163,76 @@ TEST(ClashCheck, ConnectionModelAssembliesDoNotClash) {
     }
 }
 
-// Not yet modelled: the two diagonals of a side face of a square frame cross at its middle and
-// have no crossing joint, so they (and only they) clash there, by their section's width.
-TEST(ClashCheck, SquareFrameDiagonalsClashOnlyWhereTheyCross) {
+// The two diagonals of a side face of a square frame cross at its middle. Left on their axes
+// they clash there, by about the section's width (and nothing else clashes); the connection
+// model moves them aside, so that they pass each other a bearing apart.
+TEST(ClashCheck, SquareFrameDiagonalsPassEachOtherWhereTheyCross) {
   testing::ModelSpec spec;
   spec.frame = fabrication::FrameType::kSquare;
   spec.panels = fabrication::PanelType::kBilinear;
   spec.depthMm = 600.0;
-  StepOptions step;
-  const Structure s = connectedStructure(spec, step);
+  const auto model = testing::specModel(spec);
+  ExportOptions o;
+  ASSERT_TRUE(chooseSection(model, o).isOk());
+  const BeamSection& sec = o.stepOptions.beamSection;
+  ConnectionSummary summary;
+  const auto connected = connectedModel(model, sec, o.connection, &summary);
+  ASSERT_GT(summary.crossingMembers, 0);
+  // The crossings, found on the axes before the model moved them.
+  int crossings = 0;
+  for (size_t i = 0; i < model.members.size(); ++i)
+    for (size_t j = i + 1; j < model.members.size(); ++j) {
+      const auto& a = model.members[i];
+      const auto& b = model.members[j];
+      if (a.kind != fabrication::PartKind::kWeb || b.kind != fabrication::PartKind::kWeb) continue;
+      if (a.nodes[0] == b.nodes[0] || a.nodes[0] == b.nodes[1] || a.nodes[1] == b.nodes[0] ||
+          a.nodes[1] == b.nodes[1])
+        continue;
+      const Vec3 u = a.ends[1] - a.ends[0], v = b.ends[1] - b.ends[0], w = a.ends[0] - b.ends[0];
+      const double A = u.dot(u), B = u.dot(v), C = v.dot(v), D = u.dot(w), E = v.dot(w);
+      const double den = A * C - B * B;
+      if (!(den > 1e-9 * A * C)) continue;
+      const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
+      if (sa <= 0.05 || sa >= 0.95 || sb <= 0.05 || sb >= 0.95) continue;
+      if (((a.ends[0] + sa * u) - (b.ends[0] + sb * v)).norm() >= sec.size()) continue;
+      ++crossings;
+      // Moved apart along the common normal of their axes, by the section's width and the
+      // bearing (less a little for sections not quite square to that normal; the side faces are
+      // not quite planar, so the axes were up to a few mm apart), to more than the width apart.
+      const auto& ca = connected.members[i];
+      const auto& cb = connected.members[j];
+      const Vec3 nrm = u.cross(v).normalized();
+      const double before = (b.ends[0] - a.ends[0]).dot(nrm);
+      const double after = (cb.ends[0] - ca.ends[0]).dot(nrm);
+      EXPECT_GT(std::abs(after - before), 0.9 * (sec.widthMm + o.connection.bearingMm));
+      EXPECT_LT(std::abs(after - before), sec.widthMm + o.connection.bearingMm + 1e-6);
+      EXPECT_GT(std::abs(after), sec.widthMm);
+      // Still parallel to the line between their nodes.
+      EXPECT_LT((ca.ends[1] - ca.ends[0]).normalized().cross(u.normalized()).norm(), 1e-12);
+    }
+  // One crossing per side face: under every top chord.
+  int topChords = 0;
+  for (const auto& m : model.members)
+    topChords += m.kind == fabrication::PartKind::kBeam && m.layer == fabrication::Layer::kTop;
+  EXPECT_EQ(crossings, topChords);
+  // Without moving them, the crossings are the clashes, and the only ones.
+  auto unmoved = connected;
+  for (size_t i = 0; i < unmoved.members.size(); ++i) {
+    const Vec3 back = model.members[i].ends[0] - unmoved.members[i].ends[0];
+    for (int e = 0; e < 2; ++e) {
+      unmoved.members[i].ends[e] += back;
+      unmoved.members[i].endCuts[e].point += back;
+    }
+  }
+  StepOptions step = o.stepOptions;
+  const Structure s = structureOf(unmoved);
   ExportChecks checks;
   checkClashes(s.model, s.parts, step, {}, {}, checks);
-  EXPECT_FALSE(checks.clashes.empty());
+  EXPECT_EQ(static_cast<int>(checks.clashes.size()), crossings);
   for (const auto& c : checks.clashes) {
-    const auto* a = partById(s.model, c.a);
-    const auto* b = partById(s.model, c.b);
-    ASSERT_TRUE(a && b);
-    ASSERT_EQ(a->kind, fabrication::PartKind::kWeb) << c.a << " " << c.b;
-    ASSERT_EQ(b->kind, fabrication::PartKind::kWeb) << c.a << " " << c.b;
-    const auto& ma = s.model.members[a->element];
-    const auto& mb = s.model.members[b->element];
-    // No node in common, and their axes cross: the closest points of the two lines lie inside
-    // both members and are less than the section apart.
-    for (int e = 0; e < 2; ++e) {
-      EXPECT_NE(ma.nodes[e], mb.nodes[0]);
-      EXPECT_NE(ma.nodes[e], mb.nodes[1]);
-    }
-    const Vec3 p = ma.ends[0], u = ma.ends[1] - ma.ends[0];
-    const Vec3 q = mb.ends[0], v = mb.ends[1] - mb.ends[0];
-    const Vec3 w = p - q;
-    const double A = u.dot(u), B = u.dot(v), C = v.dot(v), D = u.dot(w), E = v.dot(w);
-    const double den = A * C - B * B;
-    ASSERT_GT(den, 0);
-    const double sa = (B * E - C * D) / den, sb = (A * E - B * D) / den;
-    EXPECT_GT(sa, 0.2);
-    EXPECT_LT(sa, 0.8);
-    EXPECT_GT(sb, 0.2);
-    EXPECT_LT(sb, 0.8);
-    EXPECT_LT(((p + sa * u) - (q + sb * v)).norm(), step.beamSection.size());
-    EXPECT_LE(c.depthMm, step.beamSection.size() + 1e-6);
+    EXPECT_EQ(c.a[0], 'W') << c.a << " " << c.b;
+    EXPECT_EQ(c.b[0], 'W') << c.a << " " << c.b;
+    EXPECT_LE(c.depthMm, sec.size() + 1e-6);
   }
 }
 
