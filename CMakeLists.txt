@@ -22,6 +22,23 @@ include(RotpatchThreeJs)
 
 option(ROTPATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROTPATCH_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(ROTPATCH_BUILD_PYTHON "Build the Python module rotpatch (python/, pybind11)" ON)
+
+# The Python module links the static libraries into a shared object: they are then built as
+# position-independent code. Debian's python3 (not another one on PATH) is the one it is for.
+if(ROTPATCH_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "pybind11 not found: no Python module (scripts/install_deps.sh installs it)")
+    set(ROTPATCH_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 # Modules, left to right: each links only the modules before it.
 add_subdirectory(geometry)
@@ -37,4 +54,7 @@ if(ROTPATCH_BUILD_TESTS)
 endif()
 if(ROTPATCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ROTPATCH_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

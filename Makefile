@@ -7,8 +7,9 @@
 #   make test-quick  the tests labelled quick (ctest -L quick; under a minute)
 #   make test-asan   a separate build (BUILD_DIR_ASAN) with ASan and UBSan, then the quick tests
 #   make fuzz        clang and libFuzzer, then each fuzz target for FUZZ_SECONDS (default 60)
-#   make install PREFIX=/opt/rotpatch   build, then install the CLI, libraries, headers and
-#               the CMake package (find_package(rotpatch)) under PREFIX (default /usr/local)
+#   make install PREFIX=/opt/rotpatch   build, then install the CLI, libraries, headers,
+#               the CMake package (find_package(rotpatch)) and the Python module under PREFIX
+#               (default /usr/local; the module where Debian's python3 finds it, docs/python.md)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
@@ -48,14 +49,15 @@ test-quick: build
 	@cd $(BUILD_DIR) && ctest --no-tests=error --output-on-failure -j $(JOBS) -L quick
 
 # Sanitizers: g++ -fsanitize=address,undefined on everything (the project's code and its tests);
-# the first undefined behaviour fails its test. Costs: docs/developer_guide.md.
+# the first undefined behaviour fails its test. Costs: docs/developer_guide.md. Without the
+# Python module: an ASan module cannot be loaded into a python3 that is not built with ASan.
 test-asan: deps
 	@cmake -S . -B $(BUILD_DIR_ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" $(CCACHE_LAUNCHER) \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
 	  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-	  -DROTPATCH_BUILD_BENCH=OFF >/dev/null
+	  -DROTPATCH_BUILD_BENCH=OFF -DROTPATCH_BUILD_PYTHON=OFF >/dev/null
 	@cmake --build $(BUILD_DIR_ASAN) -j $(JOBS)
 	@cd $(BUILD_DIR_ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --no-tests=error --output-on-failure -j $(JOBS) -L quick

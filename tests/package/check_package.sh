@@ -20,6 +20,19 @@ if grep -rlE '#include *[<"](CGAL/|Standard_|TopoDS)' "$work/prefix/include/rotp
   echo "public headers include CGAL or OpenCASCADE"; exit 1
 fi
 "$work/prefix/bin/rotpatch" --version
+# The Python module, where built: installed where Debian's python3 looks under /usr/local (the
+# same relative directory under the prefix), and importable from there alone.
+if [ -d "$build/python/rotpatch" ]; then
+  module=$(find "$work/prefix" -name '_rotpatch*.so' -print -quit)
+  [ -n "$module" ] || { echo "not installed: the Python module"; exit 1; }
+  site=$(dirname "$(dirname "$module")")
+  [ -e "$site/rotpatch/__init__.py" ] || { echo "not installed: rotpatch/__init__.py"; exit 1; }
+  (cd "$work" && env -u PYTHONHOME PYTHONPATH="$site" /usr/bin/python3 -c "
+import sys, rotpatch
+assert rotpatch.__file__.startswith('$site/'), rotpatch.__file__
+assert '/usr/local/${site#"$work/prefix/"}' in sys.path, 'not on Debian python3 path: ${site#"$work/prefix/"}'
+print('python3: rotpatch', rotpatch.__version__, 'from', '${site#"$work/prefix/"}')")
+fi
 "$cmake" -S "$here/consumer" -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER="$cxx" ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher"} \
   -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log" || { cat "$work/configure.log"; exit 1; }

@@ -1,0 +1,44 @@
+# The Python module `rotpatch` (pybind11, numpy in and out): built into build/python/rotpatch/
+# with the rest (PYTHONPATH=build/python), installed where Debian's python3 finds it, tested
+# with pytest under ctest. See docs/python.md.
+set(ROTPATCH_PYTHON_DIR "${PROJECT_BINARY_DIR}/python")
+
+pybind11_add_module(rotpatch_python MODULE NO_EXTRAS src/rotpatch_module.cpp)
+set_target_properties(rotpatch_python PROPERTIES
+  OUTPUT_NAME _rotpatch
+  LIBRARY_OUTPUT_DIRECTORY "${ROTPATCH_PYTHON_DIR}/rotpatch"
+  CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(rotpatch_python PRIVATE rotpatch_cli_config rotpatch::geometry
+  rotpatch::fabrication rotpatch::exporters rotpatch::version nlohmann_json::nlohmann_json)
+rotpatch_warnings(rotpatch_python)
+configure_file(rotpatch/__init__.py "${ROTPATCH_PYTHON_DIR}/rotpatch/__init__.py" COPYONLY)
+
+# Debian's python3 looks in /usr/lib/python3/dist-packages and
+# /usr/local/lib/python3.X/dist-packages (and PREFIX/lib/python3.X/dist-packages with PYTHONPATH).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(default_dir "lib/python3/dist-packages")
+else()
+  set(default_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+endif()
+set(ROTPATCH_PYTHON_INSTALL_DIR "${default_dir}" CACHE STRING
+  "Where the Python module is installed, relative to the prefix")
+install(TARGETS rotpatch_python LIBRARY DESTINATION "${ROTPATCH_PYTHON_INSTALL_DIR}/rotpatch")
+install(FILES rotpatch/__init__.py DESTINATION "${ROTPATCH_PYTHON_INSTALL_DIR}/rotpatch")
+
+# pytest under ctest, one test per file (python/tests/test_<name>.py as Python.<name>), labelled
+# quick or slow like the GoogleTest suites (tests/test_labels.cmake: slow at 4 s or more).
+if(ROTPATCH_BUILD_TESTS)
+  set(python_tests
+    input quick         # bad input and options
+    revolution slow     # cylinder and sphere cap: run, fit, fabricate, verify, export
+    cli_parity slow)    # the canopy against `rotpatch run` and `rotpatch fabricate`; the example
+  while(python_tests)
+    list(POP_FRONT python_tests name label)
+    add_test(NAME Python.${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+        ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${name}.py)
+    set_tests_properties(Python.${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${ROTPATCH_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;ROTPATCH_CLI=$<TARGET_FILE:rotpatch>;ROTPATCH_EXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/examples/run_and_fabricate.py"
+      LABELS "${label};python")
+  endwhile()
+endif()
