@@ -13,13 +13,10 @@ target_link_libraries(rotpatch_python PRIVATE rotpatch_cli_config rotpatch::geom
 rotpatch_warnings(rotpatch_python)
 configure_file(rotpatch/__init__.py "${ROTPATCH_PYTHON_DIR}/rotpatch/__init__.py" COPYONLY)
 
-# Debian's python3 looks in /usr/lib/python3/dist-packages and
-# /usr/local/lib/python3.X/dist-packages (and PREFIX/lib/python3.X/dist-packages with PYTHONPATH).
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(default_dir "lib/python3/dist-packages")
-else()
-  set(default_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
-endif()
+# Debian's python3 reads PREFIX/lib/python3.X/dist-packages for PREFIX /usr/local and /usr
+# alike (and /usr/lib/python3/dist-packages, Debian's own packages): one directory for both,
+# whatever prefix `cmake --install --prefix` is given at install time.
+set(default_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
 set(ROTPATCH_PYTHON_INSTALL_DIR "${default_dir}" CACHE STRING
   "Where the Python module is installed, relative to the prefix")
 install(TARGETS rotpatch_python LIBRARY DESTINATION "${ROTPATCH_PYTHON_INSTALL_DIR}/rotpatch")
@@ -29,9 +26,9 @@ install(FILES rotpatch/__init__.py DESTINATION "${ROTPATCH_PYTHON_INSTALL_DIR}/r
 # quick or slow like the GoogleTest suites (tests/test_labels.cmake: slow at 4 s or more).
 if(ROTPATCH_BUILD_TESTS)
   set(python_tests
-    input quick         # bad input and options
-    revolution slow     # cylinder and sphere cap: run, fit, fabricate, verify, export
-    cli_parity slow)    # the canopy against `rotpatch run` and `rotpatch fabricate`; the example
+    input quick         # bad input and options (0.3 s alone, 2 s in ctest -j2)
+    revolution slow     # cylinder and sphere cap: run, fit, fabricate, verify, export (13-40 s)
+    cli_parity slow)    # the canopy against `rotpatch run`, `rotpatch fabricate`; the example (21-58 s)
   while(python_tests)
     list(POP_FRONT python_tests name label)
     add_test(NAME Python.${name}
