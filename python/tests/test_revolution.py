@@ -157,3 +157,20 @@ def test_the_gil_is_released_while_it_runs(cyl):
     assert done.is_set()
     # Held by the run, the GIL would stop this loop for the whole run: one gap as long as it.
     assert seconds > 0.2 and gap < 0.5 * seconds, (gap, seconds)
+
+
+def test_runs_in_threads_at_once_give_the_results_of_runs_one_after_the_other():
+    meshes = [cylinder(nu=24, nv=12), sphere_cap(n=16)]
+    alone = [rotpatch.run(V, F, 0, eps_s=1e-4) for V, F in meshes]
+    together = [None] * len(meshes)
+
+    def go(i):
+        together[i] = rotpatch.run(*meshes[i], 0, eps_s=1e-4)
+    threads = [threading.Thread(target=go, args=(i,)) for i in range(len(meshes))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(alone, together):
+        assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.faces, b.faces)
+        assert np.array_equal(a.rows, b.rows) and a.report["n_f"] == b.report["n_f"]
