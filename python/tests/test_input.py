@@ -118,3 +118,16 @@ def test_every_option_has_a_key_default_and_help():
     assert byname["tolerance"]["default"] == "1%"
     assert byname["units"]["default"] == "mm"
     assert all(o["help"] for o in table)
+
+
+def test_a_mesh_in_two_pieces_is_refused_with_the_cli_message(mesh, tmp_path):
+    V, F = mesh
+    V2, F2 = np.vstack([V, V + [10.0, 0, 0]]), np.vstack([F, F + len(V)])
+    path = str(tmp_path / "two.obj")
+    with open(path, "w") as f:
+        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in V2)
+        f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in F2)
+    c = cli("run", path, "--out", str(tmp_path / "out"))
+    assert c.returncode == 2
+    message = raises_one_line(r"component", rotpatch.run, V2, F2, name=path)
+    assert "rotpatch: " + message == c.stderr.strip()
