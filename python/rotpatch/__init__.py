@@ -63,11 +63,15 @@ def run(V, F, tolerance=None, *, options=None, progress=None, name="mesh", **kwa
     return result
 
 
-def fit(V, F, *, name="mesh"):
-    """delta_g of the whole surface (paper Section 3.1), as `rotpatch fit`: a dict with delta_g
-    (normalised units), axis_point and axis_direction (input units) and uniqueness; delta_g is
-    None when the face normals determine no axis."""
-    return _rotpatch.fit(V, F, name)
+def fit(V, F, *, corners=None, name="mesh"):
+    """The similarity metrics of paper Section 3.1, as `rotpatch fit --json`: a dict with
+    delta_g (normalised units; None when the face normals determine no axis), axis_point and
+    axis_direction (input units) and uniqueness; for a disk with four corners (corners: four
+    vertex indices of V in order along the boundary, or by default the four sharpest boundary
+    turns) also delta_b (mean squared distance of the patch samples, normalised), corners,
+    delta_b_samples, delta_b_other_orientation and the patch (axis, angles, profile control
+    points in input units); otherwise patch_note says why there is no delta_b."""
+    return _rotpatch.fit(V, F, corners, name)
 
 
 def fabricate(source, *, options=None, name="mesh", **kwargs):

@@ -30,8 +30,10 @@
 #include "fabrication/verify.h"
 #include "geometry/core/atomic_file.h"
 #include "geometry/core/version.h"
+#include "geometry/fitting/patch_fit.h"
 #include "geometry/fitting/profile_fit.h"
 #include "geometry/input/input_surface.h"
+#include "geometry/model/quad_region.h"
 #include "geometry/pipeline/pipeline.h"
 #include "geometry/pipeline/run_output.h"
 
@@ -492,14 +494,66 @@ RunResult run(const py::object& V, const py::object& F, const py::object& tolera
 // ---------------------------------------------------------------------------------------------
 // fit
 
-py::dict fit(const py::object& V, const py::object& F, const std::string& name) {
+py::tuple vec(const Vec3& v) { return py::make_tuple(v.x(), v.y(), v.z()); }
+
+/// As `rotpatch fit --json` (cli/cmd_fit.cpp): delta_g with its axis and uniqueness on the whole
+/// surface; for a disk with four corners (given as input vertex indices, or the four sharpest
+/// boundary turns) delta_b with its patch, or patch_note saying why not.
+py::dict fit(const py::object& V, const py::object& F, const py::object& corners,
+             const std::string& name) {
   geometry::PolygonSoup soup = soupFrom(V, F);
+  std::array<long, 4> given{};
+  const bool haveCorners = !corners.is_none();
+  if (haveCorners) {
+    std::vector<long> c;
+    try {
+      c = corners.cast<std::vector<long>>();
+    } catch (const py::cast_error&) {
+      raiseInput("corners: expected four vertex indices");
+    }
+    if (c.size() != 4) raiseInput("corners: expected four vertex indices, got " + std::to_string(c.size()));
+    std::copy(c.begin(), c.end(), given.begin());
+  }
   geometry::GeneralFit g;
   geometry::Normalization tf;
+  Result<geometry::PatchFit> patch = Status::internal("no corners");
+  std::array<int, 4> ordered{};
+  std::vector<int> vmap;
+  std::string note;
   check(withoutGil([&]() -> Status {
     auto in = geometry::makeInputSurface(std::move(soup), name);
     if (!in) return in.status();
     tf = in->transform;
+    vmap = in->report.vertexMap;
+    // The corners as vertices of the repaired mesh, or detected.
+    std::array<int, 4> c{};
+    bool haveQuad = true;
+    if (haveCorners) {
+      for (int k = 0; k < 4; ++k) {
+        if (given[k] < 0 || given[k] >= static_cast<long>(vmap.size()))
+          return Status::invalidInput(name + ": corner " + std::to_string(given[k]) +
+                                      " is not a vertex index (0 to " +
+                                      std::to_string(vmap.size() - 1) + ")");
+        if (vmap[given[k]] < 0)
+          return Status::invalidInput(name + ": corner " + std::to_string(given[k]) +
+                                      " was removed by the repair (unused vertex)");
+        c[k] = vmap[given[k]];
+      }
+    } else {
+      auto detected = geometry::detectCorners(in->mesh);
+      if (detected) c = *detected;
+      else note = detected.status().message(), haveQuad = false;
+    }
+    if (haveQuad) {
+      auto q = geometry::makeQuadRegion(in->mesh, c, &ordered);
+      if (!q) {
+        if (haveCorners) return Status::invalidInput(name + ": corners: " + q.status().message());
+        note = q.status().message();
+      } else {
+        patch = geometry::fitPatch(q.value());
+        if (!patch) note = patch.status().message();
+      }
+    }
     geometry::GeneralFitOptions go;
     go.uniqueness = true;
     g = geometry::fitGeneral(geometry::makeGeneralFitInput(in->mesh), go);
@@ -508,12 +562,38 @@ py::dict fit(const py::object& V, const py::object& F, const std::string& name) 
   py::dict d;
   d["delta_g"] = g.axis.valid ? py::object(py::float_(g.deltaG)) : py::object(py::none());
   if (g.axis.valid) {
-    const Vec3 p = tf.toInput(g.axis.axis.project(Vec3::Zero()));
-    const Vec3& dir = g.axis.axis.direction;
-    d["axis_point"] = py::make_tuple(p.x(), p.y(), p.z());
-    d["axis_direction"] = py::make_tuple(dir.x(), dir.y(), dir.z());
+    d["axis_point"] = vec(tf.toInput(g.axis.axis.project(Vec3::Zero())));
+    d["axis_direction"] = vec(g.axis.axis.direction);
     d["uniqueness"] = g.uniqueness;
   }
+  if (!patch) {
+    d["patch_note"] = note;
+    return d;
+  }
+  const geometry::RotationalPatch& rp = patch->patch;
+  py::list cj;  // input index of each corner: the first input vertex the repair mapped to it
+  for (int k = 0; k < 4; ++k) {
+    long id = -1;
+    for (size_t i = 0; i < vmap.size() && id < 0; ++i)
+      if (vmap[i] == ordered[static_cast<size_t>(k)]) id = static_cast<long>(i);
+    cj.append(id);
+  }
+  const geometry::PatchFitOptions fitOptions;
+  d["corners"] = cj;
+  d["delta_b"] = patch->deltaB;  // the mean over the samples (Eq. 7's sum / their number)
+  d["delta_b_samples"] = (fitOptions.nu + 1) * (fitOptions.nv + 1);
+  d["delta_b_other_orientation"] = patch->deltaBOther;
+  py::list ctrl;
+  const MatX3& cp = rp.profile.controlPoints();
+  for (int i = 0; i < cp.rows(); ++i) ctrl.append(vec(tf.toInput(cp.row(i).transpose())));
+  py::dict pd;
+  pd["axis_point"] = vec(tf.toInput(geometry::Line3{rp.axisPoint, rp.axisDir}.project(Vec3::Zero())));
+  pd["axis_direction"] = vec(rp.axisDir);
+  pd["angle0"] = rp.angle0;
+  pd["angle1"] = rp.angle1;
+  pd["profile_control_points"] = ctrl;
+  pd["orientation"] = patch->orientation;
+  d["patch"] = pd;
   return d;
 }
 
@@ -782,7 +862,8 @@ PYBIND11_MODULE(_rotpatch, m) {
   m.def("run", &run, py::arg("V"), py::arg("F"), py::arg("tolerance") = py::none(),
         py::arg("options") = py::dict(), py::arg("progress") = py::none(),
         py::arg("name") = "mesh");
-  m.def("fit", &fit, py::arg("V"), py::arg("F"), py::arg("name") = "mesh");
+  m.def("fit", &fit, py::arg("V"), py::arg("F"), py::arg("corners") = py::none(),
+        py::arg("name") = "mesh");
   m.def("fabricate", &fabricate, py::arg("source"), py::arg("options") = py::dict(),
         py::arg("name") = "mesh");
   m.def("verify", &verify, py::arg("source"));

@@ -1,6 +1,7 @@
 """run, fit, fabricate, verify and export on surfaces of revolution made with numpy: the quads
 lie on the exact surface within the tolerance, the rows are congruent, the report describes the
 arrays returned."""
+import json
 import os
 import signal
 import threading
@@ -174,3 +175,28 @@ def test_runs_in_threads_at_once_give_the_results_of_runs_one_after_the_other():
     for a, b in zip(alone, together):
         assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.faces, b.faces)
         assert np.array_equal(a.rows, b.rows) and a.report["n_f"] == b.report["n_f"]
+
+
+def test_fit_is_the_cli_fit_and_a_cylinder_patch_fits_exactly(tmp_path):
+    V, F = cylinder()
+    path = tmp_path / "cylinder.obj"
+    path.write_text("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in V) +
+                    "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in F))
+    c = cli("fit", str(path), "--json")
+    assert c.returncode == 0, c.stderr
+    j = json.loads(c.stdout)
+    fit = rotpatch.fit(V, F)
+    for key in ("delta_g", "uniqueness", "corners", "delta_b", "delta_b_samples",
+                "delta_b_other_orientation"):
+        assert fit[key] == j[key], key
+    assert list(fit["axis_direction"]) == j["axis"]["direction"]
+    assert fit["patch"]["angle1"] == j["patch"]["angle1"]
+    # The four corners of the grid, detected; the patch is the cylinder itself.
+    n = len(V)
+    assert sorted(fit["corners"]) == [0, 36, n - 37, n - 1]
+    assert fit["delta_b"] < 1e-12
+    assert rotpatch.fit(V, F, corners=[0, 36, n - 1, n - 37])["delta_b"] == fit["delta_b"]
+    with pytest.raises(rotpatch.InputError, match=r"^mesh: corner 99999 is not a vertex index"):
+        rotpatch.fit(V, F, corners=[0, 36, n - 1, 99999])
+    with pytest.raises(rotpatch.InputError, match=r"^corners: expected four vertex indices, got 3$"):
+        rotpatch.fit(V, F, corners=[0, 1, 2])
