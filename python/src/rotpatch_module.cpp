@@ -762,8 +762,10 @@ py::dict exportFabrication(const Fabrication& f, const std::string& dir, const p
   check(exporters::validateExportOptions(config.exportOptions));
   Result<exporters::ExportReport> r = Status::internal("not run");
   check(withoutGil([&]() -> Status {
-    ROTPATCH_RETURN_IF_ERROR(
-        exporters::checkSectionFits(*f.model, config.exportOptions.stepOptions.beamSection));
+    // The section refused (or, when none was given, chosen) before anything is written; the
+    // export chooses it again the same way.
+    exporters::ExportOptions probe = config.exportOptions;
+    ROTPATCH_RETURN_IF_ERROR(exporters::chooseSection(*f.model, probe));
     ROTPATCH_RETURN_IF_ERROR(makeDirectories(dir));
     ROTPATCH_RETURN_IF_ERROR(fabrication::writeFabrication(dir, *f.model));
     r = exporters::exportFabrication(*f.model, dir, config.exportOptions);
