@@ -72,7 +72,7 @@ Result<exporters::ExportOptions> exportOptionsFromFlags(const ExportFlags& f) {
   o.sheets.material = f.material;
   o.sheets.thicknessMm = f.thickness;
   o.stepOptions.schema = f.ap242 ? exporters::StepSchema::kAP242 : exporters::StepSchema::kAP214;
-  o.fitSection = f.beamSection.empty();
+  o.fitSection = f.beamSection.empty() || f.beamSection == "auto";
   if (!o.fitSection) {
     auto section = exporters::parseBeamSection(f.beamSection);
     if (!section) return section.status();

@@ -655,9 +655,11 @@ void addStepExportOptions(std::vector<ConfigOption>& v) {
     ConfigOption o;
     o.key = "export.beam_section";
     o.section = "impl.";
-    o.help = "section of beams and webs: rect:WxH, rect:W or circle:D, mm";
+    o.help = "section of beams and webs: rect:WxH, rect:W or circle:D, mm; auto: rect:60x120, or "
+             "the largest standard section that fits (docs/fabrication.md)";
     o.flag = "--beam-section";
     o.get = [](const RunConfig& c) {
+      if (c.exportOptions.fitSection) return json("auto");
       const exporters::BeamSection& s = c.exportOptions.stepOptions.beamSection;
       std::ostringstream t;
       t.precision(15);
@@ -669,6 +671,12 @@ void addStepExportOptions(std::vector<ConfigOption>& v) {
     };
     o.set = [](RunConfig& c, const json& j) -> std::string {
       if (!j.is_string()) return "expected a string such as rect:60x120";
+      // auto (what config.json records when no section was given): chosen at export.
+      if (j.get<std::string>() == "auto") {
+        c.exportOptions.stepOptions.beamSection = exporters::StepOptions{}.beamSection;
+        c.exportOptions.fitSection = true;
+        return "";
+      }
       auto s = exporters::parseBeamSection(j.get<std::string>());
       if (!s) return s.status().message();
       c.exportOptions.stepOptions.beamSection = s.value();

@@ -128,7 +128,7 @@ TEST(CliConventions, RunHelpIsGroupedWithDefaults) {
                         Case{"--fabricate", "Essential", ""},
                         Case{"--frame", "Fabrication", "[default: none]"},
                         Case{"--sheet", "Export", ""},
-                        Case{"--beam-section", "Export", "[default: rect:60x120]"},
+                        Case{"--beam-section", "Export", "[default: auto]"},
                         Case{"--wc", "Expert", "[default: 10"},
                         Case{"--delta-s", "Expert", "[default: 0.05]"}}) {
     SCOPED_TRACE(c.option);
