@@ -125,7 +125,7 @@ Result<std::vector<int>> solveCounts(const Eigen::MatrixXd& C, const Eigen::Vect
   }
   evaluate(y, xs);
   if (infeasibility(xs) > 1e-9)
-    return Status::internal("tessellation: no consistent integer subdivision numbers exist");
+    return Status::infeasible("tessellation: no consistent integer subdivision numbers exist");
   for (int g = 0; g < G; ++g) x[g] = static_cast<int>(std::lround(xs[g]));
   return x;
 }

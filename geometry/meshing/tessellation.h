@@ -41,9 +41,10 @@ struct SideCounts {
   std::vector<std::array<std::array<int, 3>, 2>> contactEntries(int numContacts) const;
 };
 
-/// Computes the subdivision numbers. Fails (kInvalidInput) on a non-positive edge length and
-/// (kInternal) when the side pieces do not partition the sides or no consistent integer counts
-/// exist.
+/// Computes the subdivision numbers. Fails (kInvalidInput) on a non-positive edge length,
+/// (kInternal) when the side pieces do not partition the sides, and (kInfeasible) when no
+/// consistent integer counts exist for this layout (the tolerance search then tries the next
+/// eps_s).
 Result<SideCounts> computeSideCounts(const PatchAssembly& assembly,
                                      const TessellationOptions& options = {});
 
