@@ -91,14 +91,21 @@ TwoSidedDeviation twoSidedDeviation(const QuadMesh& mesh, const ClosestPointFn& 
   return out;
 }
 
+namespace {
+
+// The unit normal of quad f from its diagonals (zero for a degenerate quad).
+Vec3 quadNormal(const QuadMesh& mesh, int f) {
+  const auto& q = mesh.faces[f];
+  const Vec3 n = (mesh.vertices.row(q[2]) - mesh.vertices.row(q[0]))
+                     .transpose()
+                     .cross((mesh.vertices.row(q[3]) - mesh.vertices.row(q[1])).transpose());
+  return n.norm() > 0 ? Vec3(n.normalized()) : n;
+}
+
+}  // namespace
+
 double maxDihedralDegrees(const QuadMesh& mesh) {
-  auto normal = [&](int f) {
-    const auto& q = mesh.faces[f];
-    Vec3 n = (mesh.vertices.row(q[2]) - mesh.vertices.row(q[0]))
-                 .transpose()
-                 .cross((mesh.vertices.row(q[3]) - mesh.vertices.row(q[1])).transpose());
-    return n.norm() > 0 ? Vec3(n.normalized()) : n;
-  };
+  auto normal = [&](int f) { return quadNormal(mesh, f); };
   double mx = 0.0;
   for (const auto& [e, fs] : edgeFaceMap(mesh.faces))
     for (size_t a = 0; a < fs.size(); ++a)
@@ -109,13 +116,7 @@ double maxDihedralDegrees(const QuadMesh& mesh) {
 }
 
 double maxKinkDegrees(const QuadMesh& mesh) {
-  auto normal = [&](int f) {
-    const auto& q = mesh.faces[f];
-    Vec3 n = (mesh.vertices.row(q[2]) - mesh.vertices.row(q[0]))
-                 .transpose()
-                 .cross((mesh.vertices.row(q[3]) - mesh.vertices.row(q[1])).transpose());
-    return n.norm() > 0 ? Vec3(n.normalized()) : n;
-  };
+  auto normal = [&](int f) { return quadNormal(mesh, f); };
   auto angle = [&](int f, int g) {
     return std::acos(std::clamp(normal(f).dot(normal(g)), -1.0, 1.0)) * 180.0 / M_PI;
   };
