@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz/ with clang (ASan + UBSan) and runs each for
 # FUZZ_SECONDS (default 60). Seeds: tests/fuzz/corpus/<corpus>/ (read only); what libFuzzer adds
-# goes to $FUZZ_DIR/work/<target>/, crashes to $FUZZ_DIR/artifacts/<target>/.
+# goes to $FUZZ_DIR/grown/<target>/, crashes to $FUZZ_DIR/artifacts/<target>/.
 # Usage: scripts/fuzz.sh [target...]   (default: all; FUZZ_SECONDS, FUZZ_DIR=build-fuzz)
 # Exit 0 when no target found anything, 1 otherwise; the summary is $FUZZ_DIR/summary.txt.
 set -euo pipefail
@@ -25,7 +25,7 @@ found=0
 for entry in "${all[@]}"; do
   IFS=: read -r target corpus maxlen <<<"$entry"
   if [[ ${#wanted[@]} -gt 0 && ! " ${wanted[*]} " =~ " $target " ]]; then continue; fi
-  work="$FUZZ_DIR/work/$target" art="$FUZZ_DIR/artifacts/$target"
+  work="$FUZZ_DIR/grown/$target" art="$FUZZ_DIR/artifacts/$target"
   mkdir -p "$work" "$art"
   log="$FUZZ_DIR/$target.log"
   echo "fuzz: $target for ${FUZZ_SECONDS} s"
