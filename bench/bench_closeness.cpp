@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "examples/generators/surfaces.h"
+#include "bench/bench_inputs.h"
 #include "geometry/input/input_surface.h"
 #include "geometry/pipeline/pipeline.h"
 
@@ -31,16 +32,8 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-struct Input {
-  std::string name;
-  Result<InputSurface> surface;
-};
-
-std::string sharedMeshes() {
-  for (const char* d : {"../shared/data/meshes", "../../shared/data/meshes", "../../../shared/data/meshes"})
-    if (std::filesystem::is_directory(d)) return d;
-  return "";
-}
+using bench::Input;
+using bench::sharedMeshes;
 
 struct Outcome {
   bool ok = false;

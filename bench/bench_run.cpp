@@ -17,6 +17,7 @@
 #include "examples/generators/c1_sweep.h"
 #include "examples/generators/grid_layout.h"
 #include "examples/generators/surfaces.h"
+#include "bench/bench_inputs.h"
 #include "geometry/input/input_surface.h"
 #include "geometry/pipeline/pipeline.h"
 
@@ -31,16 +32,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-struct Input {
-  std::string name;
-  Result<InputSurface> surface;
-};
-
-std::string sharedMeshes() {
-  for (const char* d : {"../shared/data/meshes", "../../shared/data/meshes", "../../../shared/data/meshes"})
-    if (std::filesystem::is_directory(d)) return d;
-  return "";
-}
+using bench::Input;
+using bench::sharedMeshes;
 
 }  // namespace
 
