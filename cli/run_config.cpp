@@ -461,6 +461,23 @@ void addPostProcessingOptions(std::vector<ConfigOption>& v) {
   v.push_back(real("post_processing.delta_s", "3.6, 4.1",
                    "delta_s: smoothness threshold, relative to the local edge length",
                    REF(double, pipeline.post.deltaS), 0, kInf, true, "--delta-s"));
+  v.push_back(choice("post_processing.growth_test", "3.6 (impl.)",
+                     "what delta_s measures at a fixed vertex next to the transition region: the "
+                     "normal part of its umbrella change (a bump or crease; the paper's whole "
+                     "umbrella when the mesh comes out above dihedral_limit_deg) or the whole "
+                     "umbrella change (the paper's)",
+                     REF(geometry::GrowthTest, pipeline.post.growthTest),
+                     {{"normal", geometry::GrowthTest::kNormal},
+                      {"umbrella", geometry::GrowthTest::kUmbrella}}));
+  v.push_back(real("post_processing.tangential_factor", "impl.",
+                   "with growth_test normal: the umbrella change along the surface (a change of "
+                   "face size or shape) may reach this many times delta_s",
+                   REF(double, pipeline.post.tangentialFactor), 1, kInf, false));
+  v.push_back(real("post_processing.dihedral_limit_deg", "impl.",
+                   "with growth_test normal: a mesh with a larger dihedral angle between "
+                   "neighbouring faces (or a fold) is post-processed again with the umbrella "
+                   "test, and the smoother kept",
+                   REF(double, pipeline.dihedralLimitDeg), 0, 180, true));
   v.push_back(integer("post_processing.max_iterations", "3.6",
                       "largest number of transition-region growth rounds (0: 30 at 3,500 faces, "
                       "times sqrt(faces / 3500) on finer meshes)",

@@ -58,7 +58,7 @@ struct Merged {
   QuadMesh qm;
   /// Per mesh vertex: the (patch, grid index) pairs merged into it.
   std::vector<std::vector<std::pair<int, int>>> members;
-  double tol = 0.0;  ///< the merge tolerance in the mesh's units
+  double tol = 0.0;                          ///< the merge tolerance in the mesh's units
   std::vector<std::vector<int>> ring;        ///< per vertex: its neighbours along edges
   std::vector<std::vector<int>> umbrellaNb;  ///< per vertex: its umbrella (boundary: along it)
   std::vector<int> faceCount;                ///< per vertex: the faces around it
@@ -250,8 +250,9 @@ std::vector<int> pinSurfaceCorners(const PatchAssembly& as, const std::vector<Pa
 // seam vertex, the normal part of that vector beyond what its unmerged neighbours have.
 class SmoothnessTest {
  public:
-  SmoothnessTest(const Merged& m, const std::vector<PatchGrid>& grids, double deltaS)
-      : m_(m), deltaS_(deltaS) {
+  SmoothnessTest(const Merged& m, const std::vector<PatchGrid>& grids, double deltaS,
+                 GrowthTest test, double tangentialFactor)
+      : m_(m), deltaS_(deltaS), test_(test), tangentialFactor_(tangentialFactor) {
     const int nv = m.numVertices();
     // An unmerged vertex has all its neighbours in its own patch: its umbrella vector there.
     ownUmbrella_.assign(nv, Vec3::Zero());
@@ -290,8 +291,14 @@ class SmoothnessTest {
   bool fails(int v) const {
     if (m_.members[v].size() == 1) {
       if (m_.umbrellaNb[v].empty() || !(ownEdge_[v] > 0)) return false;
-      const Vec3 U = umbrella(m_.umbrellaNb, m_.qm.vertices, v);
-      return (U - ownUmbrella_[v]).norm() / ownEdge_[v] > deltaS_;
+      const Vec3 d = umbrella(m_.umbrellaNb, m_.qm.vertices, v) - ownUmbrella_[v];
+      if (test_ == GrowthTest::kNormal && !m_.qm.vertexBoundary[v]) {
+        const Vec3 n = normal(v);
+        const double dn = d.dot(n);
+        return std::abs(dn) / ownEdge_[v] > deltaS_ ||
+               (d - dn * n).norm() / ownEdge_[v] > tangentialFactor_ * deltaS_;
+      }
+      return d.norm() / ownEdge_[v] > deltaS_;
     }
     return roughness(v) - seamReference_[v] > deltaS_;
   }
@@ -320,17 +327,25 @@ class SmoothnessTest {
       if (t.norm() > 0) t.normalize();
       return (U - U.dot(t) * t).norm() / e;
     }
+    return std::abs(U.dot(normal(v))) / e;
+  }
+
+  // The unit normal at vertex v: the sum of its faces' diagonal cross products.
+  Vec3 normal(int v) const {
+    auto pos = [&](int w) -> Vec3 { return m_.qm.vertices.row(w).transpose(); };
     Vec3 n = Vec3::Zero();
     for (int f : m_.vertexFaces[v]) {
       const auto& q = m_.qm.faces[f];
       n += (pos(q[2]) - pos(q[0])).cross(pos(q[3]) - pos(q[1]));
     }
     if (n.norm() > 0) n.normalize();
-    return std::abs(U.dot(n)) / e;
+    return n;
   }
 
   const Merged& m_;
   double deltaS_;
+  GrowthTest test_;
+  double tangentialFactor_;
   std::vector<Vec3> ownUmbrella_;
   std::vector<double> ownEdge_;
   std::vector<double> seamReference_;
@@ -372,7 +387,10 @@ SmoothingCloseness smoothingCloseness(const PatchAssembly& as, const PostProcess
 class GrowthRounds {
  public:
   GrowthRounds(const Merged& m, const std::vector<char>& free, int window)
-      : m_(m), free_(free), window_(window), depth_(m.numVertices(), -1),
+      : m_(m),
+        free_(free),
+        window_(window),
+        depth_(m.numVertices(), -1),
         mark_(m.numVertices(), 0) {}
 
   bool windowed() const { return window_ > 0; }
@@ -449,7 +467,9 @@ Result<QuadMesh> postProcess(const PatchAssembly& as, const SideCounts& counts,
     return true;
   };
   const std::vector<int> pinnedCorners = pinSurfaceCorners(as, grids, options, m);
-  const SmoothnessTest smoothness(m, grids, options.deltaS);
+  const SmoothnessTest smoothness(m, grids, options.deltaS, options.growthTest,
+                                  options.tangentialFactor);
+  qm.growthTest = options.growthTest;
   qm.vertexFree.assign(nv, 0);
   auto setFree = [&](int v) {
     qm.vertexFree[v] = 1;

@@ -15,6 +15,19 @@
 
 namespace rotpatch::geometry {
 
+/// What Step 3 measures at a fixed vertex next to the transition region (PostProcessOptions).
+enum class GrowthTest {
+  /// The change of the whole distance vector to the neighbours' average (the paper's measure):
+  /// a bump or crease, and also a change of spacing along the surface.
+  kUmbrella,
+  /// Its part along the vertex normal (a bump or crease) against delta_s, and its part along
+  /// the surface (a change of face size or shape) against PostProcessOptions::tangentialFactor
+  /// times delta_s. A change of spacing is not a loss of smoothness, and holding it to delta_s
+  /// makes the region grow until the smoothing's spacing matches each patch's (an addition to
+  /// the paper; see docs/design.md, meshing). Boundary vertices keep kUmbrella.
+  kNormal,
+};
+
 /// Options of the post-processing; the defaults are the paper's (Section 4).
 struct PostProcessOptions {
   /// delta_s (Step 3). The paper tests the distance of a vertex from the average of its
@@ -29,6 +42,12 @@ struct PostProcessOptions {
   /// exceeds the most its unmerged neighbours have by delta_s: a crease (about 11 degrees at
   /// 0.05), not the change of face size across a seam that patches of different radii give.
   double deltaS = 0.05;
+  /// What the delta_s test of an unmerged fixed vertex measures (GrowthTest).
+  GrowthTest growthTest = GrowthTest::kUmbrella;
+  /// With GrowthTest::kNormal: the tangential part of the umbrella change may reach this many
+  /// times delta_s (>= 1), so that faces next to the region keep a shape close to their
+  /// patch's (the nodes' angles decide the size of the fabricated hubs).
+  double tangentialFactor = 4.0;
   /// Step 4: the largest number of growth rounds (each followed by one smoothing solve); 0:
   /// automatic (growthRounds), 30 at 3,500 faces or fewer and 30 sqrt(faces / 3500) above,
   /// because a round grows the region by about one ring and a region of a given width has more
@@ -91,6 +110,7 @@ struct QuadMesh {
   std::vector<char> vertexBoundary;       ///< on the surface's boundary
   /// Per patch, per grid index (PatchGrid::index): the mesh vertex.
   std::vector<std::vector<int>> gridVertex;
+  GrowthTest growthTest = GrowthTest::kUmbrella;  ///< the Step 3 test that grew the region
   int iterations = 0;      ///< growth rounds made
   bool converged = false;  ///< Step 4 ended because every vertex passed
 

@@ -103,11 +103,15 @@ std::function<Vec3(const Vec3&)> boundaryCurveClosest(const TriMesh& mesh) {
 // Seam kinks up to this count as smooth when the meshes from aligned and uniform rows are compared.
 constexpr double kAlignedKinkLimitDeg = 5.0;
 
-// Whether mesh a is better than b: fewer folded edges, then a smaller seam kink above
-// kAlignedKinkLimitDeg, then a larger r (Table 1).
-bool betterMesh(const QuadMesh& a, const QuadMesh& b) {
+// Whether mesh a is better than b: fewer folded edges, then a smaller dihedral angle above
+// dihedralLimitDeg, then a smaller seam kink above kAlignedKinkLimitDeg, then a larger r
+// (Table 1).
+bool betterMesh(const QuadMesh& a, const QuadMesh& b, double dihedralLimitDeg) {
   const int fa = foldedEdges(a), fb = foldedEdges(b);
   if (fa != fb) return fa < fb;
+  const double da = std::max(maxDihedralDegrees(a), dihedralLimitDeg);
+  const double db = std::max(maxDihedralDegrees(b), dihedralLimitDeg);
+  if (da != db) return da < db;
   const double ka = std::max(maxKinkDegrees(a), kAlignedKinkLimitDeg);
   const double kb = std::max(maxKinkDegrees(b), kAlignedKinkLimitDeg);
   if (ka != kb) return ka < kb;
@@ -145,11 +149,15 @@ namespace {
 Status validateRunOptions(const PipelineOptions& options) {
   if (options.iterate < 0)
     return Status::invalidInput("run: the number of further rounds must be >= 0");
+  if (!(options.dihedralLimitDeg > 0))
+    return Status::invalidInput("run: the dihedral limit must be > 0 degrees");
   if (!(options.snapTolerance >= 0))
     return Status::invalidInput("run: the snap tolerance must be >= 0");
   if (!(options.edgeLength >= 0) || !std::isfinite(options.edgeLength))
     return Status::invalidInput("run: the edge length must be positive");
   if (!(options.post.deltaS > 0)) return Status::invalidInput("run: delta_s must be positive");
+  if (!(options.post.tangentialFactor >= 1))
+    return Status::invalidInput("run: the tangential factor of the growth test must be >= 1");
   if (!(options.normalGapEdges >= 0) || !std::isfinite(options.normalGapEdges))
     return Status::invalidInput("run: the gap scale of E_n must be >= 0 and finite");
   return Status::ok();
@@ -198,12 +206,38 @@ struct RoundRunner {
       uniform = res.grids;
       if (!alignRows(as, res.counts, res.grids, options.rowAlignmentRounds)) uniform.clear();
     }
+    const std::vector<PatchGrid> aligned = res.grids;
     tessSeconds += tsw.lap();
     reportProgress(progress, "post_processing", roundFraction);
     // Aligned rows narrow the transition region, but not everywhere, and where the patches
     // meet at an angle the narrower region can keep a fold or a crease. So the uniform rows are
     // post-processed too, at the same time, and the better mesh is kept (betterMesh; see
     // docs/design.md, pipeline).
+    ROTPATCH_RETURN_IF_ERROR(postProcessBoth(as, uniform, post, res));
+    // The normal growth test leaves a narrower region, which can keep a crease or a fold where
+    // the patches' spacings differ much: then the paper's umbrella test is tried as well.
+    if (post.growthTest == GrowthTest::kNormal &&
+        (foldedEdges(res.mesh) > 0 || maxDihedralDegrees(res.mesh) > options.dihedralLimitDeg)) {
+      PostProcessOptions umbrella = post;
+      umbrella.growthTest = GrowthTest::kUmbrella;
+      umbrella.progress = ProgressRange();
+      PipelineResult alt;
+      alt.counts = res.counts;
+      alt.grids = aligned;
+      ROTPATCH_RETURN_IF_ERROR(postProcessBoth(as, uniform, umbrella, alt));
+      if (betterMesh(alt.mesh, res.mesh, options.dihedralLimitDeg)) {
+        res.grids = std::move(alt.grids);
+        res.mesh = std::move(alt.mesh);
+      }
+    }
+    postSeconds += tsw.lap();
+    return Status::ok();
+  }
+
+  // Post-processes res.grids and, when given, `uniform` (at the same time), and keeps the
+  // better mesh and its grids in res.
+  Status postProcessBoth(const PatchAssembly& as, const std::vector<PatchGrid>& uniform,
+                         const PostProcessOptions& post, PipelineResult& res) const {
     Result<QuadMesh> qm = Status::internal("post-processing did not run");
     Result<QuadMesh> plain = Status::internal("post-processing did not run");
     PostProcessOptions quiet = post;
@@ -217,12 +251,11 @@ struct RoundRunner {
     res.mesh = std::move(qm.value());
     if (!uniform.empty()) {
       if (!plain) return plain.status();
-      if (betterMesh(plain.value(), res.mesh)) {
-        res.grids = std::move(uniform);
+      if (betterMesh(plain.value(), res.mesh, options.dihedralLimitDeg)) {
+        res.grids = uniform;
         res.mesh = std::move(plain.value());
       }
     }
-    postSeconds += tsw.lap();
     return Status::ok();
   }
 };
@@ -238,7 +271,8 @@ void fillStatistics(const PatchAssembly& as, const TriangleSet& inputSet, const 
   st.En = res.optimization.final.En;
   st.diagonal = diag;
   st.deviation = twoSidedDeviation(
-      res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, vertexMatrix(input), diag);
+      res.mesh, [&](const Vec3& x) { return inputSet.closest(x).point; }, vertexMatrix(input),
+      diag);
   st.rmsDeviation = st.deviation.meshToInput.rms;
   st.maxDeviation = st.deviation.meshToInput.max;
   st.tolerance = tolerance;
@@ -255,6 +289,7 @@ void fillStatistics(const PatchAssembly& as, const TriangleSet& inputSet, const 
   st.foldedEdges = foldedEdges(res.mesh);
   st.transitionRounds = res.mesh.iterations;
   st.transitionConverged = res.mesh.converged;
+  st.transitionTest = res.mesh.growthTest == GrowthTest::kNormal ? "normal" : "umbrella";
 }
 
 }  // namespace
@@ -440,8 +475,12 @@ Status validateSearch(const PipelineOptions& options) {
   return Status::ok();
 }
 
-// Whether a (within the tolerance) is a better result than b: the larger r, then the closer.
-bool moreRepetition(const RunStatistics& a, const RunStatistics& b) {
+// Whether a (within the tolerance) is a better result than b: smooth (no fold, no dihedral
+// angle above the limit) before not, then the larger r, then the closer.
+bool moreRepetition(const RunStatistics& a, const RunStatistics& b, double dihedralLimitDeg) {
+  const bool sa = a.foldedEdges == 0 && a.maxDihedralDeg <= dihedralLimitDeg;
+  const bool sb = b.foldedEdges == 0 && b.maxDihedralDeg <= dihedralLimitDeg;
+  if (sa != sb) return sa;
   if (a.r != b.r) return a.r > b.r;
   return a.deviation.hausdorff() < b.deviation.hausdorff();
 }
@@ -450,8 +489,13 @@ bool moreRepetition(const RunStatistics& a, const RunStatistics& b) {
 class ToleranceSearch {
  public:
   ToleranceSearch(const InputSurface& input, const TriMesh& surface, const SymmetryDetection& sym,
-                  const PipelineOptions& options, std::vector<std::pair<std::string, double>> stages)
-      : input_(input), surface_(surface), sym_(sym), options_(options), stages_(std::move(stages)) {}
+                  const PipelineOptions& options,
+                  std::vector<std::pair<std::string, double>> stages)
+      : input_(input),
+        surface_(surface),
+        sym_(sym),
+        options_(options),
+        stages_(std::move(stages)) {}
 
   Result<PipelineResult> run() {
     const ToleranceSearchOptions& search = options_.toleranceSearch;
@@ -538,7 +582,8 @@ class ToleranceSearch {
         if (within && sinceWithin < 0) sinceWithin = 0;
         const bool better =
             !kept_ ||
-            (within ? !kept_->stats.toleranceMet || moreRepetition(r.stats, kept_->stats)
+            (within ? !kept_->stats.toleranceMet ||
+                          moreRepetition(r.stats, kept_->stats, options_.dihedralLimitDeg)
                     : !kept_->stats.toleranceMet &&
                           r.stats.deviation.hausdorff() < kept_->stats.deviation.hausdorff());
         const double h = r.stats.deviation.hausdorff();

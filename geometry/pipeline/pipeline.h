@@ -40,7 +40,7 @@ namespace rotpatch::geometry {
 /// tolerance (or the closest coarse one). Only runs at the run's own tessellation are kept, so
 /// the tolerance is always checked on the result.
 struct ToleranceSearchOptions {
-  bool enabled = true;      ///< false: one run at segmentation.epsS, checked against the tolerance
+  bool enabled = true;       ///< false: one run at segmentation.epsS, checked against the tolerance
   double startFactor = 4.0;  ///< the first eps_s is segmentation.epsS times this, > 0
   double factor = 0.5;       ///< eps_s is multiplied by this between attempts, in (0, 1)
   int maxAttempts = 7;       ///< steps of eps_s at most, at each tessellation
@@ -81,7 +81,19 @@ struct PipelineOptions {
   /// the optimisation is repeated with wf = foldWeight and the result with fewer folded edges in
   /// the final mesh is kept (see docs/design.md, pipeline); 0 never repeats it.
   double foldWeight = 0.1;
-  PostProcessOptions post;  ///< delta_s = 0.05
+  /// delta_s = 0.05; the growth test measures the normal part of the umbrella change
+  /// (GrowthTest::kNormal), with the paper's whole umbrella as the fallback (dihedralLimitDeg).
+  PostProcessOptions post = [] {
+    PostProcessOptions p;
+    p.growthTest = GrowthTest::kNormal;
+    return p;
+  }();
+  /// With post.growthTest kNormal: when the final mesh has a dihedral angle above this (degrees)
+  /// between neighbouring faces, or a fold, the post-processing is repeated with the paper's
+  /// umbrella test (GrowthTest::kUmbrella), whose wider region follows the patches' spacing, and
+  /// the better mesh is kept: fewer folded edges, then the smaller dihedral above this limit,
+  /// then the rest of betterMesh (see docs/design.md, pipeline). Must be > 0.
+  double dihedralLimitDeg = 15.0;
   /// Boundary preservation (Section 4.1): boundaryWeight is the closeness weight factor on
   /// boundary samples (GlobalOptimizationOptions::boundaryWeight); the post-processing keeps the
   /// boundary on the input's boundary curve and the surface's corners on the input's corners
@@ -102,8 +114,9 @@ struct PipelineOptions {
   /// of each patch slide along its profile to meet their counterparts across the seams (an addition
   /// to Section 3.5; u stays uniform, so rows stay congruent), which narrows the transition
   /// region. The uniform rows are post-processed as well and the better mesh kept: fewer folded
-  /// edges, then a smaller seam kink above 5 degrees, then the larger r (see docs/design.md,
-  /// pipeline). 0 gives the paper's uniform v.
+  /// edges, then the smaller dihedral angle above dihedralLimitDeg, then a smaller seam kink
+  /// above 5 degrees, then the larger r (see docs/design.md, pipeline). 0 gives the paper's
+  /// uniform v.
   int rowAlignmentRounds = 20;
   /// The design tolerance: the largest distance wanted between the final mesh and the input,
   /// both ways (the Hausdorff distance), as a fraction of the input's bounding-box diagonal.

@@ -131,6 +131,7 @@ Status writeReportJson(const std::string& path, const RunStatistics& s, double i
   j["folded_edges"] = s.foldedEdges;
   j["transition_rounds"] = s.transitionRounds;
   j["transition_converged"] = s.transitionConverged;
+  j["transition_test"] = s.transitionTest;
   j["eps_s"] = s.epsS;
   j["max_dihedral_deg"] = s.maxDihedralDeg;
   auto summary = [](const DistanceSummary& d, double scale) {

@@ -30,7 +30,7 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& assembly,
 
 /// DIR/report.json: the keys n_p, n_f, k_f, n_t, r, E_c, E_g, E_n, t_seconds, rms_deviation,
 /// max_deviation, max_kink_deg, largest_gap, fold_term_used, rows_aligned, folded_patches,
-/// folded_edges, transition_rounds, transition_converged, eps_s, max_dihedral_deg, deviation
+/// folded_edges, transition_rounds, transition_converged, transition_test, eps_s, max_dihedral_deg, deviation
 /// (both ways, of the diagonal and in input units: `inputDiagonal` is the bounding-box diagonal
 /// in input units), tolerance_search (its attempts, if any) and stages (seconds per stage), as
 /// docs/formats.md describes.

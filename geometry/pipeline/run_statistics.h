@@ -77,6 +77,8 @@ struct RunStatistics {
   bool rowsAligned = false;
   int transitionRounds = 0;          ///< growth rounds of the post-processing (Section 3.6, Step 4)
   bool transitionConverged = false;  ///< Step 4 ended because every vertex passed delta_s
+  /// The growth test of the mesh kept (PostProcessOptions::growthTest): "normal" or "umbrella".
+  std::string transitionTest = "umbrella";
   std::vector<std::pair<std::string, double>> stages;  ///< seconds per stage, in order
   double epsS = 0.0;  ///< eps_s of the segmentation kept (normalised units)
   /// The tolerance search's attempts in order (empty without it).

@@ -88,7 +88,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
                                          "t_seconds", "rms_deviation", "max_deviation",
                                          "max_kink_deg", "largest_gap", "fold_term_used", "rows_aligned",
                                          "folded_patches", "folded_edges", "transition_rounds",
-                                         "transition_converged", "eps_s", "max_dihedral_deg",
+                                         "transition_converged", "transition_test", "eps_s",
+                                         "max_dihedral_deg",
                                          "deviation", "tolerance_search", "stages"}));
   // The default run: the tolerance search at 1% of the diagonal both ways; the result kept is
   // one of its attempts, within the tolerance.
@@ -112,6 +113,7 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   EXPECT_NE(r.err.find(") met: Hausdorff"), std::string::npos) << r.err;
   EXPECT_TRUE(rep["stages"].is_object());
   EXPECT_TRUE(rep["transition_converged"].is_boolean());
+  EXPECT_TRUE(rep["transition_test"] == "normal" || rep["transition_test"] == "umbrella");
   // The growth rounds stop at post_processing.max_iterations (0: the mesh-size default).
   EXPECT_LE(rep["transition_rounds"].get<int>(),
             geometry::growthRounds(0, static_cast<int>(readObjIndependently(

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+
 #include "examples/generators/c1_sweep.h"
 #include "geometry/meshing/laplacian_smoothing.h"
 #include "geometry/pipeline/run_output.h"
@@ -119,6 +123,68 @@ TEST(PostProcess, SmallerDeltaSGivesAWiderTransitionRegion) {
   }
   EXPECT_GT(first, 0);
   EXPECT_GT(previous, 2 * first);
+}
+
+// The largest angle (degrees) between the normals of two faces sharing an edge.
+double largestDihedral(const QuadMesh& m) {
+  auto normal = [&](int f) -> Vec3 {
+    const auto& q = m.faces[f];
+    return (m.vertices.row(q[2]) - m.vertices.row(q[0]))
+        .transpose()
+        .cross((m.vertices.row(q[3]) - m.vertices.row(q[1])).transpose())
+        .normalized();
+  };
+  std::map<std::pair<int, int>, std::vector<int>> edges;
+  for (int f = 0; f < m.numFaces(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      int a = m.faces[f][k], b = m.faces[f][(k + 1) % 4];
+      edges[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  double mx = 0;
+  for (const auto& [e, fs] : edges)
+    if (fs.size() == 2)
+      mx = std::max(mx, std::acos(std::clamp(normal(fs[0]).dot(normal(fs[1])), -1.0, 1.0)) * 180 /
+                            M_PI);
+  return mx;
+}
+
+// Patches of different radii meet with a gap and different face sizes across the seams. The
+// umbrella test (the paper's) also counts the change of spacing, so its region grows until the
+// smoothing's spacing matches each patch's; the normal test stops where the mesh is smooth. Its
+// region is narrower, the mesh as smooth (no fold, its largest dihedral angle within 1.5 degrees
+// of the umbrella's), seamless, and its fixed rows stay congruent.
+TEST(PostProcess, NormalGrowthTestGivesANarrowerRegionThatIsAsSmooth) {
+  PatchAssembly as = testing::tJunctionAssembly(300);
+  // Patch C turned about its own axis: it stays on its surface of revolution, so its seams open
+  // along the surface (its rows no longer meet A's and B's), plus a small gap across.
+  as.patches[2].angle0 += 0.02;
+  as.patches[2].angle1 += 0.02;
+  MatX3 P = as.patches[1].profile.controlPoints();
+  P.col(0) *= 0.998;
+  as.patches[1].profile = CubicBSpline(P);
+  for (double l : {0.04, 0.02}) {
+    SCOPED_TRACE(l);
+    PostProcessOptions umbrella, normal;
+    umbrella.growthTest = GrowthTest::kUmbrella;
+    normal.growthTest = GrowthTest::kNormal;
+    umbrella.maxIterations = normal.maxIterations = 200;
+    Processed u = process(as, l, umbrella);
+    Processed n = process(as, l, normal);
+    ASSERT_TRUE(u.mesh.converged && n.mesh.converged);
+    SCOPED_TRACE(::testing::Message() << "n_t umbrella " << u.mesh.numTransitionFaces()
+                                      << ", normal " << n.mesh.numTransitionFaces()
+                                      << "; largest dihedral " << largestDihedral(u.mesh) << ", "
+                                      << largestDihedral(n.mesh));
+    // Measured: n_t 159 -> 102 (l 0.04) and 435 -> 207 (l 0.02); dihedral 3.3 -> 4.1 and
+    // 2.9 -> 3.7 degrees.
+    EXPECT_GT(n.mesh.numTransitionFaces(), 0);
+    EXPECT_LT(n.mesh.numTransitionFaces(), 0.8 * u.mesh.numTransitionFaces());
+    EXPECT_EQ(foldedEdges(n.mesh), 0);
+    EXPECT_LE(largestDihedral(n.mesh), largestDihedral(u.mesh) + 1.5);
+    PolygonSoup soup = quadMeshSoup(n.mesh, Normalization{});
+    EXPECT_EQ(testing::expectSeamless(soup, 1e-6), 1);
+    EXPECT_GT(testing::expectRowsCongruent(soup, "row_", 1e-9), 0);
+  }
 }
 
 // Without a boundary curve to pull to (PostProcessOptions::closestOnBoundary), preserved boundary

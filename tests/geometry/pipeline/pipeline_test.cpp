@@ -168,6 +168,36 @@ TEST(Pipeline, C1LayoutsNeedAlmostNoTransition) {
       }
 }
 
+// The normal growth test (the default) against the paper's umbrella test on a free-form grid
+// layout: fewer transition faces, a larger r. And the fallback: with a dihedral limit no mesh
+// meets, both tests are post-processed and the smoothest mesh is kept.
+TEST(Pipeline, NormalGrowthTestFallsBackToTheUmbrellaTestAboveTheDihedralLimit) {
+  auto c = testing::makeGridLayoutCase(examples::waveRoof(), 48, 36, {16, 32}, {18});
+  PipelineOptions normal;  // the default: GrowthTest::kNormal, limit 15 degrees
+  normal.dihedralLimitDeg = 180;
+  PipelineOptions umbrella = normal;
+  umbrella.post.growthTest = GrowthTest::kUmbrella;
+  PipelineOptions fallback = normal;
+  fallback.dihedralLimitDeg = 1e-6;
+  auto n = runFromLayout(c.input, c.layout, normal);
+  auto u = runFromLayout(c.input, c.layout, umbrella);
+  auto f = runFromLayout(c.input, c.layout, fallback);
+  ASSERT_TRUE(n.isOk() && u.isOk() && f.isOk());
+  SCOPED_TRACE(::testing::Message()
+               << "n_t normal " << n->stats.nt << ", umbrella " << u->stats.nt << ", fallback "
+               << f->stats.nt << "; dihedral " << n->stats.maxDihedralDeg << ", "
+               << u->stats.maxDihedralDeg << ", " << f->stats.maxDihedralDeg << "; r "
+               << n->stats.r << ", " << u->stats.r);
+  EXPECT_EQ(PipelineOptions{}.post.growthTest, GrowthTest::kNormal);
+  EXPECT_LT(n->stats.nt, u->stats.nt);
+  EXPECT_GT(n->stats.r, u->stats.r);
+  ASSERT_EQ(n->stats.foldedEdges + u->stats.foldedEdges + f->stats.foldedEdges, 0);
+  // The fallback keeps the smallest dihedral of its four meshes (aligned and uniform rows, each
+  // with both tests). Measured: n_t 662 (normal), 849 (umbrella), 675 (fallback); dihedral 12.7,
+  // 11.7, 10.9 degrees; r 0.767, 0.714.
+  EXPECT_LE(f->stats.maxDihedralDeg, std::min(n->stats.maxDihedralDeg, u->stats.maxDihedralDeg));
+}
+
 TEST(Pipeline, SameInputGivesIdenticalResults) {
   auto c = testing::makeC1LayoutCase(examples::c1Canopy(), 60, 20, 2, 3, 0.003);
   auto a = runFromLayout(c.input, c.layout, PipelineOptions{});
