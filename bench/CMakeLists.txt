@@ -32,3 +32,8 @@ add_executable(bench_closeness bench_closeness.cpp)
 target_link_libraries(bench_closeness PRIVATE rotpatch::geometry rotpatch::examples)
 rotpatch_warnings(bench_closeness)
 add_dependencies(rotpatch_bench bench_closeness)
+
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE rotpatch::input)
+rotpatch_warnings(bench_io)
+add_dependencies(rotpatch_bench bench_io)
