@@ -1,16 +1,16 @@
 #include "geometry/input/mesh_io.h"
 
 #include <algorithm>
+#include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
+#include <memory>
 #include <sstream>
-#include <unordered_map>
 
 #include "geometry/core/atomic_file.h"
 
@@ -39,6 +39,8 @@ bool parseDouble(const char*& s, double& out) {
   return true;
 }
 
+// The whole file in one string, read with one fread where its size is known (then until EOF,
+// should it have grown).
 Result<std::string> slurp(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return Status::io(path + ": file does not exist");
@@ -48,12 +50,19 @@ Result<std::string> slurp(const std::string& path) {
   if (!ec && bytes > kMaxMeshFileBytes)
     return fail(path, "file of " + std::to_string(bytes) + " bytes, larger than the " +
                           std::to_string(kMaxMeshFileBytes >> 20) + " MiB limit for a mesh");
-  std::ifstream in(path, std::ios::binary);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!in) return Status::io(path + ": cannot be opened for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Status::io(path + ": read error");
-  return ss.str();
+  std::string text;
+  text.resize(ec ? 0 : static_cast<size_t>(bytes));
+  size_t got = text.empty() ? 0 : std::fread(text.data(), 1, text.size(), in.get());
+  text.resize(got);
+  char chunk[1 << 16];
+  while (!std::ferror(in.get()) && !std::feof(in.get())) {
+    const size_t n = std::fread(chunk, 1, sizeof chunk, in.get());
+    text.append(chunk, n);
+  }
+  if (std::ferror(in.get())) return Status::io(path + ": read error");
+  return text;
 }
 
 // "announces N <what>, more than the file's B bytes can hold": a count refused before anything
@@ -72,42 +81,129 @@ Status checkFinite(const std::string& path, const Vec3& p, size_t index) {
   return Status::ok();
 }
 
+// ------------------------------------------------------------------------------ text scanning
+// The OBJ, PLY and STL readers parse the file's text in place: a line or a token is a range
+// [s, e) read as strtod and strtol read the NUL-terminated string of its characters, so that
+// the soup is the one the getline / operator>> readers gave, bit for bit.
+
+// isspace of the C locale (operator>> of the classic locale separates tokens at the same bytes).
+inline bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
+}
+inline bool isDigit(char c) { return c >= '0' && c <= '9'; }
+
+// strtod on [s, e) (no NUL inside): the end of the number, or nullptr if there is none. A plain
+// decimal goes through std::from_chars (correctly rounded, as glibc's strtod); anything else
+// (leading blanks or '+', inf, nan, hexadecimal, a result out of range) through strtod itself
+// on a copy, so that what is accepted, and its value, are strtod's.
+const char* scanDouble(const char* s, const char* e, double& out) {
+  const char* d = s < e && *s == '-' ? s + 1 : s;
+  if (d < e && (isDigit(*d) || *d == '.')) {
+    const auto [ptr, ec] = std::from_chars(s, e, out);
+    if (ec == std::errc() && !(ptr < e && (*ptr == 'x' || *ptr == 'X'))) return ptr;
+  }
+  const std::string copy(s, e);
+  char* end = nullptr;
+  out = std::strtod(copy.c_str(), &end);
+  if (end == copy.c_str()) return nullptr;
+  return s + (end - copy.c_str());
+}
+
+// strtol(s, &end, 10) on [s, e) (no NUL inside): the end of the number, or nullptr if there is
+// none; out of range saturates to LONG_MIN / LONG_MAX as strtol does.
+const char* scanLong(const char* s, const char* e, long& out) {
+  while (s < e && isSpace(*s)) ++s;
+  bool negative = false;
+  if (s < e && (*s == '+' || *s == '-')) negative = *s++ == '-';
+  if (!(s < e && isDigit(*s))) return nullptr;
+  const unsigned long limit = negative ? 0ul - static_cast<unsigned long>(LONG_MIN)
+                                       : static_cast<unsigned long>(LONG_MAX);
+  unsigned long v = 0;
+  bool over = false;
+  for (; s < e && isDigit(*s); ++s) {
+    const unsigned long dgt = static_cast<unsigned long>(*s - '0');
+    if (over || v > (limit - dgt) / 10) over = true;
+    else v = v * 10 + dgt;
+  }
+  if (over) out = negative ? LONG_MIN : LONG_MAX;
+  else out = negative ? static_cast<long>(0ul - v) : static_cast<long>(v);
+  return s;
+}
+
+// Whitespace-separated tokens of [p, end), as operator>> gives them.
+struct Tokens {
+  const char* p;
+  const char* end;
+  // The next token as [s, e); false at the end.
+  bool next(const char*& s, const char*& e) {
+    while (p < end && isSpace(*p)) ++p;
+    if (p == end) return false;
+    s = p;
+    while (p < end && !isSpace(*p)) ++p;
+    e = p;
+    return true;
+  }
+};
+
+// strtod on a token's c_str(): its characters up to the first NUL; false if no number starts it.
+bool tokenDouble(const char* s, const char* e, double& out) {
+  if (const void* nul = std::memchr(s, 0, static_cast<size_t>(e - s))) e = static_cast<const char*>(nul);
+  return scanDouble(s, e, out) != nullptr;
+}
+
+bool tokenIs(const char* s, const char* e, const char* word) {
+  const size_t n = std::strlen(word);
+  return static_cast<size_t>(e - s) == n && std::memcmp(s, word, n) == 0;
+}
+
 // ---------------------------------------------------------------------------------------- OBJ
+// Line by line as getline did: a line ends at '\n', one '\r' before it is dropped, and the
+// line is read up to its first NUL (its c_str()).
 Result<PolygonSoup> readObj(const std::string& path, const std::string& text) {
   PolygonSoup soup;
-  std::string group;
-  std::istringstream in(text);
-  std::string line;
+  std::string group;  // the current `g` name
+  int groupIndex = -1;  // its index in soup.groups, -2 while not looked up yet
+  std::vector<int> face;
   size_t lineNo = 0;
-  while (std::getline(in, line)) {
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  while (p < end) {
+    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    const char* s = p;
+    size_t length = static_cast<size_t>((nl ? nl : end) - p);
+    p = nl ? nl + 1 : end;
     ++lineNo;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const char* s = line.c_str();
-    while (*s == ' ' || *s == '\t') ++s;
-    if (s[0] == 'v' && (s[1] == ' ' || s[1] == '\t')) {
+    if (length > 0 && s[length - 1] == '\r') --length;
+    if (const void* nul = std::memchr(s, 0, length)) length = static_cast<size_t>(static_cast<const char*>(nul) - s);
+    const char* const e = s + length;
+    while (s < e && (*s == ' ' || *s == '\t')) ++s;
+    if (e - s < 1) continue;
+    const char c1 = e - s > 1 ? s[1] : 0;
+    if (s[0] == 'v' && (c1 == ' ' || c1 == '\t')) {
       s += 2;
-      Vec3 p;
+      Vec3 v;
       for (int k = 0; k < 3; ++k) {
-        if (!parseDouble(s, p[k]))
-          return fail(path, "line " + std::to_string(lineNo) + ": malformed vertex");
+        while (s < e && (*s == ' ' || *s == '\t')) ++s;
+        s = scanDouble(s, e, v[k]);
+        if (!s) return fail(path, "line " + std::to_string(lineNo) + ": malformed vertex");
       }
-      if (!p.allFinite())
+      if (!v.allFinite())
         return fail(path, "line " + std::to_string(lineNo) + ": non-finite coordinate");
-      soup.points.push_back(p);
-    } else if (s[0] == 'f' && (s[1] == ' ' || s[1] == '\t')) {
+      soup.points.push_back(v);
+    } else if (s[0] == 'f' && (c1 == ' ' || c1 == '\t')) {
       s += 2;
-      std::vector<int> face;
+      face.clear();
+      const long n = static_cast<long>(soup.points.size());
       while (true) {
-        while (*s == ' ' || *s == '\t') ++s;
-        if (*s == 0 || *s == '#') break;
-        char* end = nullptr;
-        long idx = std::strtol(s, &end, 10);
-        if (end == s || idx == 0)
+        while (s < e && (*s == ' ' || *s == '\t')) ++s;
+        if (s == e || *s == '#') break;
+        long idx = 0;
+        const char* after = scanLong(s, e, idx);
+        if (!after || idx == 0)
           return fail(path, "line " + std::to_string(lineNo) + ": malformed face");
-        s = end;
-        while (*s && *s != ' ' && *s != '\t') ++s;  // skip /vt/vn
-        long n = static_cast<long>(soup.points.size());
-        long i = idx > 0 ? idx - 1 : n + idx;
+        s = after;
+        while (s < e && *s != ' ' && *s != '\t') ++s;  // skip /vt/vn
+        const long i = idx > 0 ? idx - 1 : n + idx;
         if (i < 0 || i >= n)
           return fail(path, "line " + std::to_string(lineNo) + ": face index " +
                                 std::to_string(idx) + " out of range");
@@ -115,12 +211,24 @@ Result<PolygonSoup> readObj(const std::string& path, const std::string& text) {
       }
       if (face.size() < 3)
         return fail(path, "line " + std::to_string(lineNo) + ": face with fewer than 3 corners");
-      soup.addFace(std::move(face), group);
-    } else if (s[0] == 'g' && (s[1] == ' ' || s[1] == '\t' || s[1] == 0)) {
-      std::string name = s + 1;
-      name.erase(0, name.find_first_not_of(" \t"));
-      name.erase(name.find_last_not_of(" \t") + 1);
-      group = name;
+      // soup.addFace(face, group), with the group's index looked up once per `g` line.
+      if (!group.empty() || !soup.faceGroup.empty()) {
+        soup.faceGroup.resize(soup.faces.size(), -1);
+        if (!group.empty() && groupIndex == -2) {
+          groupIndex = static_cast<int>(std::find(soup.groups.begin(), soup.groups.end(), group) -
+                                        soup.groups.begin());
+          if (groupIndex == static_cast<int>(soup.groups.size())) soup.groups.push_back(group);
+        }
+        soup.faceGroup.push_back(group.empty() ? -1 : groupIndex);
+      }
+      soup.faces.emplace_back(face.begin(), face.end());
+    } else if (s[0] == 'g' && (c1 == ' ' || c1 == '\t' || c1 == 0)) {
+      const char* b = s + 1;
+      while (b < e && (*b == ' ' || *b == '\t')) ++b;
+      const char* t = e;
+      while (t > b && (t[-1] == ' ' || t[-1] == '\t')) --t;
+      group.assign(b, t);
+      groupIndex = group.empty() ? -1 : -2;
     }
   }
   return soup;
@@ -190,18 +298,47 @@ Result<PolygonSoup> readOff(const std::string& path, const std::string& text) {
 }
 
 // ---------------------------------------------------------------------------------------- STL
+// Merges points with equal coordinates (== per coordinate, so 0 and -0 are one point), keeping
+// the first of each in the order of first occurrence: an open-addressing hash table.
 void mergeExactDuplicates(PolygonSoup& soup) {
-  std::map<std::array<double, 3>, int> index;
+  const size_t n = soup.points.size();
+  size_t capacity = 16;
+  while (capacity < 2 * n) capacity *= 2;
+  std::vector<int> table(capacity, -1);
+  auto bits = [](double x) {
+    x = x == 0.0 ? 0.0 : x;  // -0 hashes as 0
+    uint64_t b;
+    std::memcpy(&b, &x, 8);
+    return b;
+  };
   std::vector<Vec3> pts;
-  std::vector<int> remap(soup.points.size());
-  for (size_t i = 0; i < soup.points.size(); ++i) {
-    std::array<double, 3> key{soup.points[i].x(), soup.points[i].y(), soup.points[i].z()};
-    auto [it, inserted] = index.emplace(key, static_cast<int>(pts.size()));
-    if (inserted) pts.push_back(soup.points[i]);
-    remap[i] = it->second;
+  pts.reserve(n);
+  std::vector<int> remap(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& p = soup.points[i];
+    uint64_t h = bits(p.x()) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ (h >> 29) ^ bits(p.y())) * 0xBF58476D1CE4E5B9ull;
+    h = (h ^ (h >> 32) ^ bits(p.z())) * 0x94D049BB133111EBull;
+    h ^= h >> 31;
+    size_t slot = static_cast<size_t>(h) & (capacity - 1);
+    while (true) {
+      const int k = table[slot];
+      if (k < 0) {
+        table[slot] = static_cast<int>(pts.size());
+        remap[i] = static_cast<int>(pts.size());
+        pts.push_back(p);
+        break;
+      }
+      const Vec3& q = pts[static_cast<size_t>(k)];
+      if (q.x() == p.x() && q.y() == p.y() && q.z() == p.z()) {
+        remap[i] = k;
+        break;
+      }
+      slot = (slot + 1) & (capacity - 1);
+    }
   }
   for (auto& f : soup.faces)
-    for (int& v : f) v = remap[v];
+    for (int& v : f) v = remap[static_cast<size_t>(v)];
   soup.points = std::move(pts);
 }
 
@@ -215,45 +352,43 @@ Result<PolygonSoup> readStl(const std::string& path, const std::string& text) {
   if (binarySize) {
     uint32_t n;
     std::memcpy(&n, text.data() + 80, 4);
+    soup.points.reserve(3ull * n);
+    soup.faces.reserve(n);
     for (uint32_t t = 0; t < n; ++t) {
       const char* rec = text.data() + 84 + 50ull * t;
-      std::vector<int> face;
+      const int first = static_cast<int>(soup.points.size());
       for (int c = 0; c < 3; ++c) {
         float xyz[3];
         std::memcpy(xyz, rec + 12 + 12 * c, 12);
         Vec3 p(xyz[0], xyz[1], xyz[2]);
         ROTPATCH_RETURN_IF_ERROR(checkFinite(path, p, soup.points.size()));
-        face.push_back(static_cast<int>(soup.points.size()));
         soup.points.push_back(p);
       }
-      soup.addFace(std::move(face));
+      soup.faces.push_back({first, first + 1, first + 2});
     }
   } else {
-    std::istringstream in(text);
-    std::string tok;
-    in >> tok;
-    if (tok != "solid") return fail(path, "not an STL file (neither ASCII 'solid' nor binary)");
+    // Tokens as operator>> split them; a coordinate is strtod on the token's c_str().
+    Tokens in{text.data(), text.data() + text.size()};
+    const char *s = nullptr, *e = nullptr;
+    if (!in.next(s, e) || !tokenIs(s, e, "solid"))
+      return fail(path, "not an STL file (neither ASCII 'solid' nor binary)");
     std::vector<int> face;
-    while (in >> tok) {
-      if (tok == "vertex") {
-        std::string xs, ys, zs;
-        in >> xs >> ys >> zs;
+    while (in.next(s, e)) {
+      if (tokenIs(s, e, "vertex")) {
         Vec3 p;
-        const char* s;
-        s = xs.c_str();
-        bool ok = parseDouble(s, p[0]);
-        s = ys.c_str();
-        ok = ok && parseDouble(s, p[1]);
-        s = zs.c_str();
-        ok = ok && parseDouble(s, p[2]);
+        bool ok = true;
+        for (int k = 0; k < 3 && ok; ++k) {
+          const char *a = nullptr, *b = nullptr;
+          ok = in.next(a, b) && tokenDouble(a, b, p[k]);
+        }
         if (!ok)
           return fail(path, "malformed vertex in facet " + std::to_string(soup.faces.size() + 1));
         ROTPATCH_RETURN_IF_ERROR(checkFinite(path, p, soup.points.size()));
         face.push_back(static_cast<int>(soup.points.size()));
         soup.points.push_back(p);
-      } else if (tok == "endfacet") {
+      } else if (tokenIs(s, e, "endfacet")) {
         if (face.size() != 3) return fail(path, "facet without three vertices");
-        soup.addFace(std::move(face));
+        soup.faces.emplace_back(face.begin(), face.end());
         face.clear();
       }
     }
@@ -263,8 +398,11 @@ Result<PolygonSoup> readStl(const std::string& path, const std::string& text) {
 }
 
 // ---------------------------------------------------------------------------------------- PLY
+enum class PlyType { kNone, kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, kFloat64 };
+
 struct PlyProperty {
   std::string name, type, countType;  // countType non-empty for lists
+  PlyType typeCode = PlyType::kNone, countCode = PlyType::kNone;
 };
 struct PlyElement {
   std::string name;
@@ -272,50 +410,58 @@ struct PlyElement {
   std::vector<PlyProperty> props;
 };
 
-int plyTypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32")
-    return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+PlyType plyType(const std::string& t) {
+  if (t == "char" || t == "int8") return PlyType::kInt8;
+  if (t == "uchar" || t == "uint8") return PlyType::kUint8;
+  if (t == "short" || t == "int16") return PlyType::kInt16;
+  if (t == "ushort" || t == "uint16") return PlyType::kUint16;
+  if (t == "int" || t == "int32") return PlyType::kInt32;
+  if (t == "uint" || t == "uint32") return PlyType::kUint32;
+  if (t == "float" || t == "float32") return PlyType::kFloat32;
+  if (t == "double" || t == "float64") return PlyType::kFloat64;
+  return PlyType::kNone;
 }
 
-double plyReadBinary(const char* p, const std::string& t, bool swap) {
-  unsigned char b[8];
-  int n = plyTypeSize(t);
-  std::memcpy(b, p, n);
-  if (swap) std::reverse(b, b + n);
-  if (t == "char" || t == "int8") return static_cast<int8_t>(b[0]);
-  if (t == "uchar" || t == "uint8") return b[0];
-  if (t == "short" || t == "int16") {
-    int16_t v;
-    std::memcpy(&v, b, 2);
-    return v;
+int plyTypeSize(PlyType t) {
+  switch (t) {
+    case PlyType::kInt8:
+    case PlyType::kUint8: return 1;
+    case PlyType::kInt16:
+    case PlyType::kUint16: return 2;
+    case PlyType::kInt32:
+    case PlyType::kUint32:
+    case PlyType::kFloat32: return 4;
+    case PlyType::kFloat64: return 8;
+    case PlyType::kNone: break;
   }
-  if (t == "ushort" || t == "uint16") {
-    uint16_t v;
-    std::memcpy(&v, b, 2);
-    return v;
-  }
-  if (t == "int" || t == "int32") {
-    int32_t v;
-    std::memcpy(&v, b, 4);
-    return v;
-  }
-  if (t == "uint" || t == "uint32") {
-    uint32_t v;
-    std::memcpy(&v, b, 4);
-    return v;
-  }
-  if (t == "float" || t == "float32") {
-    float v;
-    std::memcpy(&v, b, 4);
-    return v;
-  }
-  double v;
-  std::memcpy(&v, b, 8);
+  return 0;
+}
+int plyTypeSize(const std::string& t) { return plyTypeSize(plyType(t)); }
+
+template <class T>
+T plyLoad(const char* p, bool swap) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (swap) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
   return v;
+}
+
+// One binary value of type t at p as a double.
+double plyReadBinary(const char* p, PlyType t, bool swap) {
+  switch (t) {
+    case PlyType::kInt8: return static_cast<int8_t>(*p);
+    case PlyType::kUint8: return static_cast<unsigned char>(*p);
+    case PlyType::kInt16: return plyLoad<int16_t>(p, swap);
+    case PlyType::kUint16: return plyLoad<uint16_t>(p, swap);
+    case PlyType::kInt32: return plyLoad<int32_t>(p, swap);
+    case PlyType::kUint32: return plyLoad<uint32_t>(p, swap);
+    case PlyType::kFloat32: return plyLoad<float>(p, swap);
+    case PlyType::kFloat64:
+    case PlyType::kNone: break;
+  }
+  return plyLoad<double>(p, swap);
 }
 
 Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
@@ -353,6 +499,8 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
       }
       if (plyTypeSize(p.type) == 0 || (!p.countType.empty() && plyTypeSize(p.countType) == 0))
         return fail(path, "PLY property '" + p.name + "' of unknown type");
+      p.typeCode = plyType(p.type);
+      p.countCode = p.countType.empty() ? PlyType::kNone : plyType(p.countType);
       elements.back().props.push_back(p);
     }
   }
@@ -376,21 +524,21 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
   }
 
   PolygonSoup soup;
-  std::istringstream atext(ascii ? text.substr(bodyStart) : std::string());
+  // ASCII: tokens as operator>> split them, each strtod on its c_str(); binary: in place.
+  Tokens atext{text.data() + bodyStart, text.data() + text.size()};
   size_t pos = bodyStart;
-  auto readValue = [&](const std::string& type, double& v) -> bool {
+  auto readValue = [&](PlyType type, double& v) -> bool {
     if (ascii) {
-      std::string tok;
-      if (!(atext >> tok)) return false;
-      const char* s = tok.c_str();
-      return parseDouble(s, v);
+      const char *s = nullptr, *e = nullptr;
+      return atext.next(s, e) && tokenDouble(s, e, v);
     }
-    int n = plyTypeSize(type);
+    const size_t n = static_cast<size_t>(plyTypeSize(type));
     if (pos + n > text.size()) return false;
     v = plyReadBinary(text.data() + pos, type, swap);
     pos += n;
     return true;
   };
+  std::vector<int> face;
   for (const auto& e : elements) {
     int ix = -1, iy = -1, iz = -1, iface = -1;
     for (size_t k = 0; k < e.props.size(); ++k) {
@@ -407,28 +555,29 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
       return fail(path, "PLY vertex element without x, y, z");
     for (long i = 0; i < e.count; ++i) {
       Vec3 p = Vec3::Zero();
-      std::vector<int> face;
+      face.clear();
       for (size_t k = 0; k < e.props.size(); ++k) {
         const auto& prop = e.props[k];
         if (prop.countType.empty()) {
           double v;
-          if (!readValue(prop.type, v)) return fail(path, "PLY data ends early in " + e.name);
+          if (!readValue(prop.typeCode, v)) return fail(path, "PLY data ends early in " + e.name);
           if (static_cast<int>(k) == ix) p.x() = v;
           if (static_cast<int>(k) == iy) p.y() = v;
           if (static_cast<int>(k) == iz) p.z() = v;
         } else {
           double cnt;
-          if (!readValue(prop.countType, cnt) || !(cnt >= 0))
+          if (!readValue(prop.countCode, cnt) || !(cnt >= 0))
             return fail(path, "PLY data ends early in " + e.name);
           if (cnt > static_cast<double>(bodyBytes))
             return tooMany(path, e.name + " " + std::to_string(i + 1), cnt, "list entries",
                            text.size());
+          const bool keep = isFace && static_cast<int>(k) == iface;
           for (long j = 0; j < static_cast<long>(cnt); ++j) {
             double v;
-            if (!readValue(prop.type, v)) return fail(path, "PLY data ends early in " + e.name);
+            if (!readValue(prop.typeCode, v)) return fail(path, "PLY data ends early in " + e.name);
             // An index that no int holds is out of range (reported below).
             const bool fits = v >= 0 && v < static_cast<double>(std::numeric_limits<int>::max());
-            if (isFace && static_cast<int>(k) == iface) face.push_back(fits ? static_cast<int>(v) : -1);
+            if (keep) face.push_back(fits ? static_cast<int>(v) : -1);
           }
         }
       }
@@ -438,7 +587,7 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
       } else if (isFace && iface >= 0) {
         if (face.size() < 3)
           return fail(path, "face " + std::to_string(i + 1) + " with fewer than 3 corners");
-        soup.addFace(std::move(face));
+        soup.faces.emplace_back(face.begin(), face.end());
       }
     }
   }
