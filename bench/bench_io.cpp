@@ -10,9 +10,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdarg>
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -92,9 +92,12 @@ std::string objText(const Grid& g) {
   s += "vt 0 0\nvn 0 0 1\ng grid\n";
   for (size_t t = 0; t < g.tris.size(); ++t) {
     const auto& f = g.tris[t];
-    if (t % 3 == 0) appendf(s, "f %d %d %d\n", f[0] + 1, f[1] + 1, f[2] + 1);
-    else if (t % 3 == 1) appendf(s, "f %d/1 %d/1 %d/1\n", f[0] + 1, f[1] + 1, f[2] + 1);
-    else appendf(s, "f %d//1 %d//1 %d//1\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    if (t % 3 == 0)
+      appendf(s, "f %d %d %d\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    else if (t % 3 == 1)
+      appendf(s, "f %d/1 %d/1 %d/1\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    else
+      appendf(s, "f %d//1 %d//1 %d//1\n", f[0] + 1, f[1] + 1, f[2] + 1);
   }
   return s;
 }
@@ -136,13 +139,15 @@ std::string stlText(const Grid& g, bool binary) {
     if (binary) {
       for (int k = 0; k < 3; ++k) appendBinary(s, 0.0f, false);
       for (int c = 0; c < 3; ++c)
-        for (int k = 0; k < 3; ++k) appendBinary(s, static_cast<float>(g.xyz[3ull * f[c] + k]), false);
+        for (int k = 0; k < 3; ++k)
+          appendBinary(s, static_cast<float>(g.xyz[3ull * f[c] + k]), false);
       s.append(2, '\0');
     } else {
       s += "  facet normal 0 0 1\n    outer loop\n";
       for (int c = 0; c < 3; ++c)
         appendf(s, "      vertex %.9g %.9g %.9g\n", static_cast<float>(g.xyz[3ull * f[c]]),
-                static_cast<float>(g.xyz[3ull * f[c] + 1]), static_cast<float>(g.xyz[3ull * f[c] + 2]));
+                static_cast<float>(g.xyz[3ull * f[c] + 1]),
+                static_cast<float>(g.xyz[3ull * f[c] + 2]));
       s += "    endloop\n  endfacet\n";
     }
   }
@@ -164,18 +169,24 @@ int main(int argc, char** argv) {
   int runs = 5;
   std::string only;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--mb") && i + 1 < argc) mb = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    if (!std::strcmp(argv[i], "--mb") && i + 1 < argc)
+      mb = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
     else {
       std::fprintf(stderr, "usage: bench_io [--mb N] [--runs N] [--only FORMAT]\n");
       return 2;
     }
   }
   const Format formats[] = {
-      {"obj", "OBJ", "obj", 66 + 2 * 25},         {"ply", "PLY ASCII", "ply", 60 + 2 * 24},
-      {"ply_le", "PLY binary LE", "ply", 24 + 2 * 13}, {"ply_be", "PLY binary BE", "ply", 24 + 2 * 13},
-      {"stl", "STL ASCII", "stl", 2 * 180},        {"stl_bin", "STL binary", "stl", 2 * 50},
+      {"obj", "OBJ", "obj", 66 + 2 * 25},
+      {"ply", "PLY ASCII", "ply", 60 + 2 * 24},
+      {"ply_le", "PLY binary LE", "ply", 24 + 2 * 13},
+      {"ply_be", "PLY binary BE", "ply", 24 + 2 * 13},
+      {"stl", "STL ASCII", "stl", 2 * 180},
+      {"stl_bin", "STL binary", "stl", 2 * 50},
   };
   const std::string dir = std::filesystem::temp_directory_path().string();
   std::printf("readPolygonSoup, median of %d reads, MB = 10^6 bytes\n", runs);

@@ -116,17 +116,21 @@ const char* scanLong(const char* s, const char* e, long& out) {
   bool negative = false;
   if (s < e && (*s == '+' || *s == '-')) negative = *s++ == '-';
   if (!(s < e && isDigit(*s))) return nullptr;
-  const unsigned long limit = negative ? 0ul - static_cast<unsigned long>(LONG_MIN)
-                                       : static_cast<unsigned long>(LONG_MAX);
+  const unsigned long limit =
+      negative ? 0ul - static_cast<unsigned long>(LONG_MIN) : static_cast<unsigned long>(LONG_MAX);
   unsigned long v = 0;
   bool over = false;
   for (; s < e && isDigit(*s); ++s) {
     const unsigned long dgt = static_cast<unsigned long>(*s - '0');
-    if (over || v > (limit - dgt) / 10) over = true;
-    else v = v * 10 + dgt;
+    if (over || v > (limit - dgt) / 10)
+      over = true;
+    else
+      v = v * 10 + dgt;
   }
-  if (over) out = negative ? LONG_MIN : LONG_MAX;
-  else out = negative ? static_cast<long>(0ul - v) : static_cast<long>(v);
+  if (over)
+    out = negative ? LONG_MIN : LONG_MAX;
+  else
+    out = negative ? static_cast<long>(0ul - v) : static_cast<long>(v);
   return s;
 }
 
@@ -147,7 +151,8 @@ struct Tokens {
 
 // strtod on a token's c_str(): its characters up to the first NUL; false if no number starts it.
 bool tokenDouble(const char* s, const char* e, double& out) {
-  if (const void* nul = std::memchr(s, 0, static_cast<size_t>(e - s))) e = static_cast<const char*>(nul);
+  if (const void* nul = std::memchr(s, 0, static_cast<size_t>(e - s)))
+    e = static_cast<const char*>(nul);
   return scanDouble(s, e, out) != nullptr;
 }
 
@@ -161,7 +166,7 @@ bool tokenIs(const char* s, const char* e, const char* word) {
 // line is read up to its first NUL (its c_str()).
 Result<PolygonSoup> readObj(const std::string& path, const std::string& text) {
   PolygonSoup soup;
-  std::string group;  // the current `g` name
+  std::string group;    // the current `g` name
   int groupIndex = -1;  // its index in soup.groups, -2 while not looked up yet
   std::vector<int> face;
   size_t lineNo = 0;
@@ -174,7 +179,8 @@ Result<PolygonSoup> readObj(const std::string& path, const std::string& text) {
     p = nl ? nl + 1 : end;
     ++lineNo;
     if (length > 0 && s[length - 1] == '\r') --length;
-    if (const void* nul = std::memchr(s, 0, length)) length = static_cast<size_t>(static_cast<const char*>(nul) - s);
+    if (const void* nul = std::memchr(s, 0, length))
+      length = static_cast<size_t>(static_cast<const char*>(nul) - s);
     const char* const e = s + length;
     while (s < e && (*s == ' ' || *s == '\t')) ++s;
     if (e - s < 1) continue;
@@ -425,14 +431,19 @@ PlyType plyType(const std::string& t) {
 int plyTypeSize(PlyType t) {
   switch (t) {
     case PlyType::kInt8:
-    case PlyType::kUint8: return 1;
+    case PlyType::kUint8:
+      return 1;
     case PlyType::kInt16:
-    case PlyType::kUint16: return 2;
+    case PlyType::kUint16:
+      return 2;
     case PlyType::kInt32:
     case PlyType::kUint32:
-    case PlyType::kFloat32: return 4;
-    case PlyType::kFloat64: return 8;
-    case PlyType::kNone: break;
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
+    case PlyType::kNone:
+      break;
   }
   return 0;
 }
@@ -451,15 +462,23 @@ T plyLoad(const char* p, bool swap) {
 // One binary value of type t at p as a double.
 double plyReadBinary(const char* p, PlyType t, bool swap) {
   switch (t) {
-    case PlyType::kInt8: return static_cast<int8_t>(*p);
-    case PlyType::kUint8: return static_cast<unsigned char>(*p);
-    case PlyType::kInt16: return plyLoad<int16_t>(p, swap);
-    case PlyType::kUint16: return plyLoad<uint16_t>(p, swap);
-    case PlyType::kInt32: return plyLoad<int32_t>(p, swap);
-    case PlyType::kUint32: return plyLoad<uint32_t>(p, swap);
-    case PlyType::kFloat32: return plyLoad<float>(p, swap);
+    case PlyType::kInt8:
+      return static_cast<int8_t>(*p);
+    case PlyType::kUint8:
+      return static_cast<unsigned char>(*p);
+    case PlyType::kInt16:
+      return plyLoad<int16_t>(p, swap);
+    case PlyType::kUint16:
+      return plyLoad<uint16_t>(p, swap);
+    case PlyType::kInt32:
+      return plyLoad<int32_t>(p, swap);
+    case PlyType::kUint32:
+      return plyLoad<uint32_t>(p, swap);
+    case PlyType::kFloat32:
+      return plyLoad<float>(p, swap);
     case PlyType::kFloat64:
-    case PlyType::kNone: break;
+    case PlyType::kNone:
+      break;
   }
   return plyLoad<double>(p, swap);
 }
@@ -553,6 +572,14 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
     const bool isFace = e.name == "face";
     if (isVertex && (ix < 0 || iy < 0 || iz < 0))
       return fail(path, "PLY vertex element without x, y, z");
+    // Room for the announced points or faces, where it takes at most twice the file's size (the
+    // count has been checked against the file's size, but not what a point or face takes here).
+    const double budget = 2.0 * static_cast<double>(text.size());
+    if (isVertex && static_cast<double>(e.count) * sizeof(Vec3) <= budget)
+      soup.points.reserve(soup.points.size() + static_cast<size_t>(e.count));
+    if (isFace && iface >= 0 &&
+        static_cast<double>(e.count) * (sizeof(std::vector<int>) + 12) <= budget)
+      soup.faces.reserve(soup.faces.size() + static_cast<size_t>(e.count));
     for (long i = 0; i < e.count; ++i) {
       Vec3 p = Vec3::Zero();
       face.clear();

@@ -321,7 +321,6 @@ TEST(MeshIo, FileAboveTheSizeLimitIsRefusedUnread) {
       << soup.status().message();
 }
 
-
 // ------------------------------------------------ the in-place readers (OBJ, PLY, STL), exactly
 
 // A random mesh in the form each format holds: points with 17 significant digits (or floats for
@@ -410,10 +409,18 @@ TEST(MeshIo, RandomObjReadsBackExactlyInEveryFaceForm) {
         const int n = static_cast<int>(m.points.size());
         const std::string idx = std::to_string(rng() % 4 == 0 ? v - n : v + 1);
         switch (rng() % 4) {
-          case 0: text += " " + idx; break;
-          case 1: text += " " + idx + "/1"; break;
-          case 2: text += " " + idx + "/1/1"; break;
-          default: text += " " + idx + "//1"; break;
+          case 0:
+            text += " " + idx;
+            break;
+          case 1:
+            text += " " + idx + "/1";
+            break;
+          case 2:
+            text += " " + idx + "/1/1";
+            break;
+          default:
+            text += " " + idx + "//1";
+            break;
         }
       }
       text += f % 5 == 0 ? " # comment\r\n" : "\n";
@@ -570,11 +577,24 @@ TEST(MeshIo, StlMergesZeroAndMinusZero) {
 // hexadecimal.
 TEST(MeshIo, ObjPlyAndStlNumbersAreStrtodsBitForBit) {
   std::mt19937_64 rng(23);
-  std::vector<std::string> tokens = {"+1.5",     ".5",        "5.",       "-.25",   "0x1.8p3",
-                                     "-0x10",    "1e-400",    "-1e-330",  "4.9e-324",
-                                     "2.4703282292062327e-324", "2.4703282292062328e-324",
-                                     "1.7976931348623157e308",  "0.1e1",   "1E+2",   "-0",       "00012",
-                                     "9007199254740993",        "0.30000000000000004441"};
+  std::vector<std::string> tokens = {"+1.5",
+                                     ".5",
+                                     "5.",
+                                     "-.25",
+                                     "0x1.8p3",
+                                     "-0x10",
+                                     "1e-400",
+                                     "-1e-330",
+                                     "4.9e-324",
+                                     "2.4703282292062327e-324",
+                                     "2.4703282292062328e-324",
+                                     "1.7976931348623157e308",
+                                     "0.1e1",
+                                     "1E+2",
+                                     "-0",
+                                     "00012",
+                                     "9007199254740993",
+                                     "0.30000000000000004441"};
   const char digits[] = "0123456789";
   for (int i = 0; i < 3000; ++i) {
     std::string t = rng() % 4 == 0 ? "-" : "";
@@ -599,7 +619,7 @@ TEST(MeshIo, ObjPlyAndStlNumbersAreStrtodsBitForBit) {
     std::string line;
     for (size_t k = 0; k < 3; ++k)
       line += " " + (std::isfinite(std::strtod(tokens[i + k].c_str(), nullptr)) ? tokens[i + k]
-                                                                                 : std::string("1"));
+                                                                                : std::string("1"));
     points.emplace_back(want[i], want[i + 1], want[i + 2]);
     tokenLine.push_back(line.substr(1));
     obj += "v" + line + "\n";
@@ -615,8 +635,8 @@ TEST(MeshIo, ObjPlyAndStlNumbersAreStrtodsBitForBit) {
       const Vec3& p = points[i + c];
       stl += "vertex " + tokenLine[i + c] + "\n";
       size_t j = 0;
-      while (j < merged.size() && !(merged[j].x() == p.x() && merged[j].y() == p.y() &&
-                                    merged[j].z() == p.z()))
+      while (j < merged.size() &&
+             !(merged[j].x() == p.x() && merged[j].y() == p.y() && merged[j].z() == p.z()))
         ++j;
       if (j == merged.size()) merged.push_back(p);
       face.push_back(static_cast<int>(j));
@@ -627,7 +647,8 @@ TEST(MeshIo, ObjPlyAndStlNumbersAreStrtodsBitForBit) {
   obj += "f 1 2 3\n";
   ply = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(points.size()) +
         "\nproperty double x\nproperty double y\nproperty double z\nelement face 1\n"
-        "property list uchar int vertex_indices\nend_header\n" + ply + "3 0 1 2\n";
+        "property list uchar int vertex_indices\nend_header\n" +
+        ply + "3 0 1 2\n";
   TempDir dir;
   writeText(dir.file("n.obj"), obj);
   writeText(dir.file("n.ply"), ply);
@@ -698,7 +719,8 @@ TEST(MeshIo, MalformedObjPlyAndStlAreRefusedNamingTheFileAndTheProblem) {
       {"minus.ply", plyHead + "0 0 0\n1 0 -\n0 1 0\n3 0 1 2\n", "PLY data ends early in vertex"},
       {"overflow.ply", plyHead + "0 0 0\n1e999 0 0\n0 1 0\n3 0 1 2\n",
        "non-finite coordinate at vertex 2"},
-      {"nan.ply", plyHead + "0 0 0\n1 0 0\n0 NaN 0\n3 0 1 2\n", "non-finite coordinate at vertex 3"},
+      {"nan.ply", plyHead + "0 0 0\n1 0 0\n0 NaN 0\n3 0 1 2\n",
+       "non-finite coordinate at vertex 3"},
       {"count.ply", plyHead + "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "PLY data ends early in face"},
       {"range.ply", plyHead + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "face 1: index out of range"},
       {"truncated.ply", binHead + binBody + binFace.substr(0, 11), "PLY data ends early in face"},
