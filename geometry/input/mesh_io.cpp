@@ -102,7 +102,11 @@ const char* scanDouble(const char* s, const char* e, double& out) {
     const auto [ptr, ec] = std::from_chars(s, e, out);
     if (ec == std::errc() && !(ptr < e && (*ptr == 'x' || *ptr == 'X'))) return ptr;
   }
-  const std::string copy(s, e);
+  // strtod reads no further than the blanks before the number and the run of non-blanks after.
+  const char* q = s;
+  while (q < e && isSpace(*q)) ++q;
+  while (q < e && !isSpace(*q)) ++q;
+  const std::string copy(s, q);
   char* end = nullptr;
   out = std::strtod(copy.c_str(), &end);
   if (end == copy.c_str()) return nullptr;
