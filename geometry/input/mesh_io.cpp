@@ -309,28 +309,30 @@ Result<PolygonSoup> readOff(const std::string& path, const std::string& text) {
 
 // ---------------------------------------------------------------------------------------- STL
 // Merges points with equal coordinates (== per coordinate, so 0 and -0 are one point), keeping
-// the first of each in the order of first occurrence: an open-addressing hash table.
+// the first of each in the order of first occurrence: an open-addressing hash table, sized for a
+// closed mesh (a point in about six triangles) and doubled whenever it is half full.
 void mergeExactDuplicates(PolygonSoup& soup) {
-  const size_t n = soup.points.size();
-  size_t capacity = 16;
-  while (capacity < 2 * n) capacity *= 2;
-  std::vector<int> table(capacity, -1);
   auto bits = [](double x) {
     x = x == 0.0 ? 0.0 : x;  // -0 hashes as 0
     uint64_t b;
     std::memcpy(&b, &x, 8);
     return b;
   };
-  std::vector<Vec3> pts;
-  pts.reserve(n);
-  std::vector<int> remap(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& p = soup.points[i];
+  auto hash = [&](const Vec3& p) {
     uint64_t h = bits(p.x()) * 0x9E3779B97F4A7C15ull;
     h = (h ^ (h >> 29) ^ bits(p.y())) * 0xBF58476D1CE4E5B9ull;
     h = (h ^ (h >> 32) ^ bits(p.z())) * 0x94D049BB133111EBull;
-    h ^= h >> 31;
-    size_t slot = static_cast<size_t>(h) & (capacity - 1);
+    return static_cast<size_t>(h ^ (h >> 31));
+  };
+  const size_t n = soup.points.size();
+  std::vector<Vec3> pts;
+  std::vector<int> remap(n);
+  size_t capacity = 64;
+  while (capacity < n / 3) capacity *= 2;
+  std::vector<int> table(capacity, -1);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& p = soup.points[i];
+    size_t slot = hash(p) & (capacity - 1);
     while (true) {
       const int k = table[slot];
       if (k < 0) {
@@ -345,6 +347,15 @@ void mergeExactDuplicates(PolygonSoup& soup) {
         break;
       }
       slot = (slot + 1) & (capacity - 1);
+    }
+    if (2 * pts.size() > capacity) {  // rehash into twice the slots
+      capacity *= 2;
+      table.assign(capacity, -1);
+      for (size_t k = 0; k < pts.size(); ++k) {
+        size_t s = hash(pts[k]) & (capacity - 1);
+        while (table[s] >= 0) s = (s + 1) & (capacity - 1);
+        table[s] = static_cast<int>(k);
+      }
     }
   }
   for (auto& f : soup.faces)

@@ -507,9 +507,12 @@ TEST(MeshIo, RandomPlyReadsBackExactlyInAsciiAndBothByteOrders) {
 // STL, ASCII (17 digits) and binary (floats): the corners of each triangle, merged where their
 // coordinates are equal, in the order of first occurrence.
 TEST(MeshIo, RandomStlReadsBackExactlyInAsciiAndBinary) {
-  for (const bool binary : {false, true}) {
-    SCOPED_TRACE(binary ? "binary" : "ascii");
-    RandomMesh m = randomMesh(11, 200, 400, binary);
+  for (const int variant : {0, 1, 2, 3}) {
+    // Points shared by about six corners each, or nearly every corner its own point (the merge's
+    // table grows several times).
+    const bool binary = variant % 2 == 1, shared = variant < 2;
+    SCOPED_TRACE(std::string(binary ? "binary" : "ascii") + (shared ? ", shared" : ", unshared"));
+    RandomMesh m = randomMesh(11 + variant, shared ? 200 : 20000, shared ? 400 : 1500, binary);
     std::vector<std::array<int, 3>> tris;
     for (const auto& f : m.faces) tris.push_back({f[0], f[1], f[2]});
     // The expected soup: points in the order the triangles first use them.
