@@ -26,6 +26,13 @@ std::string fileExtension(const std::string& path) {
 
 namespace {
 
+// The STL merge's table starts with a slot per this many corners (a closed mesh has a point per
+// six corners; the table doubles whenever it is half full).
+constexpr size_t kMergeCornersPerSlot = 3;
+// PLY reserves the announced points or faces only where they take at most this many times the
+// file's size (a header's counts are checked against the file's bytes, not against memory).
+constexpr double kPlyReserveFileSizes = 2.0;
+
 Status fail(const std::string& path, const std::string& what) {
   return Status::invalidInput(path + ": " + what);
 }
@@ -328,7 +335,7 @@ void mergeExactDuplicates(PolygonSoup& soup) {
   std::vector<Vec3> pts;
   std::vector<int> remap(n);
   size_t capacity = 64;
-  while (capacity < n / 3) capacity *= 2;
+  while (capacity < n / kMergeCornersPerSlot) capacity *= 2;
   std::vector<int> table(capacity, -1);
   for (size_t i = 0; i < n; ++i) {
     const Vec3& p = soup.points[i];
@@ -587,9 +594,8 @@ Result<PolygonSoup> readPly(const std::string& path, const std::string& text) {
     const bool isFace = e.name == "face";
     if (isVertex && (ix < 0 || iy < 0 || iz < 0))
       return fail(path, "PLY vertex element without x, y, z");
-    // Room for the announced points or faces, where it takes at most twice the file's size (the
-    // count has been checked against the file's size, but not what a point or face takes here).
-    const double budget = 2.0 * static_cast<double>(text.size());
+    // Room for the announced points or faces where that is at most kPlyReserveFileSizes files.
+    const double budget = kPlyReserveFileSizes * static_cast<double>(text.size());
     if (isVertex && static_cast<double>(e.count) * sizeof(Vec3) <= budget)
       soup.points.reserve(soup.points.size() + static_cast<size_t>(e.count));
     if (isFace && iface >= 0 &&
