@@ -62,6 +62,7 @@ add_library(fuzz_cli_options STATIC
   ${ROOT}/cli/export_options.cpp
   ${ROOT}/cli/run_config.cpp
   ${ROOT}/exporters/export_fabrication.cpp
+  ${ROOT}/exporters/part_solids.cpp
   ${ROOT}/exporters/step_writer.cpp)
 target_include_directories(fuzz_cli_options SYSTEM PRIVATE ${OCCT_INCLUDE_DIR})
 # What step_writer.cpp's live code still names (uninstrumented shared libraries).
