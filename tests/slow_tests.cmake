@@ -4,6 +4,7 @@
 set(ROTPATCH_SLOW_TESTS
   Segmentation.MinimalSurfacesAndSharedMeshesGiveALayoutAtEveryEps  # 357 s
   CliReport.FabricatedRunGetsSheetPreviewsAndAReport  # 18 s
+  CliThreads.RunFabricateAndExportWriteTheSameBytesAtOneTwoAndAllThreads  # 16 s
   RunCommand.FabricateWithASectionLargerThanTheBeamsIsBadInput  # 15 s
   RunCommand.SameInputAndSeedGiveIdenticalFiles  # 14 s
   RunCommand.TargetFacesSetsTheFaceCount  # 13 s

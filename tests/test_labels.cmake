@@ -12,7 +12,8 @@ set(ROTPATCH_SERIAL_TESTS
   Interrupt.APreviousRunInTheOutputDirectoryStaysAsItWas)
 set(ROTPATCH_THREADED_TESTS
   FaceDirections.DeterministicWithThreads
-  CliSegment.SameInputSeedGiveTheSameFilesWhateverTheThreads)
+  CliSegment.SameInputSeedGiveTheSameFilesWhateverTheThreads
+  CliThreads.RunFabricateAndExportWriteTheSameBytesAtOneTwoAndAllThreads)
 
 # list(FIND) rather than if(IN_LIST): ctest reads this file with no policies set.
 foreach(suite geometry_tests fabrication_tests exporters_tests cli_tests)
