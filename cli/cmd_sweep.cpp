@@ -24,6 +24,7 @@
 #include "cli/run_config.h"
 #include "exporters/sweep_report.h"
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 
 extern char** environ;
 
@@ -201,6 +202,11 @@ Result<exporters::SweepTable> collect(const std::string& dir,
       try {
         json r;
         rep >> r;
+        if (Status f = checkFormat(r, "report", runDir + "/report.json"); !f) {
+          row.status = f.message();
+          t.rows.push_back(std::move(row));
+          continue;
+        }
         row.np = r.at("n_p");
         row.nf = r.at("n_f");
         row.kf = r.at("k_f");

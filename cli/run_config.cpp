@@ -11,6 +11,7 @@
 #include "cli/cli_common.h"
 #include "cli/export_options.h"
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 #include "geometry/input/mesh_io.h"
 
 namespace rotpatch::cli {
@@ -769,6 +770,7 @@ const std::vector<ConfigOption>& configOptions() {
 
 nlohmann::json configToJson(const RunConfig& config) {
   json j = json::object();
+  stampFormat(j, "config");
   for (const auto& o : configOptions()) j[json::json_pointer("/" + [&] {
     std::string p = o.key;
     for (char& ch : p)
@@ -830,8 +832,12 @@ double resolveTolerance(const Tolerance& t, double diagonal, double inputUnitMm)
 
 Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) return Status::invalidInput(source + ": expected an object of option tables");
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(j, "config", source));
+  json options = j;  // the file's format keys are not options
+  options.erase("format");
+  options.erase("format_version");
   std::vector<std::pair<std::string, json>> values;
-  flatten(j, "", values);
+  flatten(options, "", values);
   for (auto [key, value] : values) {
     // Retired: options.max_deviation (a fraction of the diagonal) is read as options.tolerance.
     if (key == "options.max_deviation" && value.is_number()) {

@@ -80,11 +80,13 @@ struct ConfigOption {
 /// Every option, grouped by table, in the order printed.
 const std::vector<ConfigOption>& configOptions();
 
-/// The configuration as a JSON object of tables (every key present).
+/// The configuration as a JSON object of tables (every key present), with "format" and
+/// "format_version" (geometry/core/json_format.h).
 nlohmann::json configToJson(const RunConfig& config);
 
 /// Applies a JSON object of tables (a subset of the keys) to `config`. Errors (kInvalidInput,
-/// one line "<source>: <key>: problem"): an unknown key, a value of the wrong type or range.
+/// one line "<source>: <key>: problem"): an unknown key, a value of the wrong type or range, a
+/// format_version of a newer major or another format (checkFormat).
 Status applyConfigJson(RunConfig& config, const nlohmann::json& j, const std::string& source);
 
 /// Reads a TOML (.toml) or JSON (.json) configuration file and applies it to `config`.

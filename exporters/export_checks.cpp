@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "geometry/core/json_format.h"
+
 namespace rotpatch::exporters {
 
 int ExportChecks::failedParts() const {
@@ -14,6 +16,7 @@ int ExportChecks::failedParts() const {
 std::string checksJson(const ExportChecks& c) {
   using nlohmann::json;
   json j;
+  stampFormat(j, "checks");
   j["units"] = "mm";
   j["failed_parts"] = c.failedParts();
   json failures = json::array();

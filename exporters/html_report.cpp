@@ -13,6 +13,7 @@
 
 #include "exporters/picture.h"
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 #include "geometry/input/mesh_io.h"
 
 namespace rotpatch::exporters {
@@ -426,6 +427,7 @@ std::string configSection(const fs::path& dir) {
   std::function<void(const json&, const std::string&)> rows = [&](const json& j, const std::string& prefix) {
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+      if (key == "format" || key == "format_version") continue;  // the file's, not options
       if (it->is_object()) rows(*it, key);
       else h << "<tr><td class=\"l\"><code>" << escape(key) << "</code></td><td class=\"l\">"
              << escape(it->dump()) << "</td></tr>\n";
@@ -472,6 +474,13 @@ Result<std::string> buildHtmlReport(const std::string& runDir, const HtmlReportO
     return Status::invalidInput(runDir + ": not a rotpatch run directory (no report.json)");
   auto rep = readJson(dir / "report.json");
   if (!rep) return rep.status();
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(rep.value(), "report", (dir / "report.json").string()));
+  // The optional files are shown when readable, but one of a newer format is refused.
+  for (const auto& [file, name] : {std::pair{"config.json", "config"},
+                                   std::pair{"fab/schedule.json", "schedule"}})
+    if (fs::exists(dir / file, ec))
+      if (auto j = readJson(dir / file))
+        ROTPATCH_RETURN_IF_ERROR(checkFormat(j.value(), name, (dir / file).string()));
   auto mesh = viewerData(dir);
   if (!mesh) return mesh.status();
   std::string name = fs::absolute(dir, ec).filename().string();

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "geometry/core/json_format.h"
+
 namespace rotpatch::exporters {
 
 using fabrication::PartKind;
@@ -163,6 +165,7 @@ std::string scheduleJson(const ScheduleInput& in) {
   const ScheduleTotals t = scheduleTotals(in);
   const auto q = quantities(in);
   json j;
+  stampFormat(j, "schedule");
   j["units"] = "mm";
   j["totals"] = {
       {"panel_classes", t.panelClasses}, {"panels", t.panels},

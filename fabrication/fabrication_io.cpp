@@ -10,6 +10,7 @@
 
 #include "fabrication/parts.h"
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 
 namespace rotpatch::fabrication {
 
@@ -159,6 +160,7 @@ Status writeText(const std::string& path, const std::string& text) {
 
 std::string partsJson(const FabricationModel& model) {
   json j;
+  stampFormat(j, "parts");
   j["units"] = "mm";
   j["tolerance_mm"] = model.toleranceMm;
   j["allow_mirror"] = model.allowMirror;
@@ -231,8 +233,7 @@ json surfaceJson(const PanelSurface& s) {
 
 std::string modelJson(const FabricationModel& model) {
   json j;
-  j["format"] = "rotpatch-fabrication-model";
-  j["version"] = 1;
+  stampFormat(j, "model");
   j["input_unit_mm"] = model.inputUnitMm;
   j["scale"] = model.scale;
   j["frame"] = frameTypeName(model.frame);
@@ -751,6 +752,11 @@ Result<FabricationModel> loadFabrication(const std::string& dir) {
   json pj, mj;
   ROTPATCH_RETURN_IF_ERROR(parseJsonFile(partsPath, pj));
   ROTPATCH_RETURN_IF_ERROR(parseJsonFile(modelPath, mj));
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(pj, "parts", partsPath));
+  // model.json before format_version said "format": "rotpatch-fabrication-model", "version": 1.
+  if (mj.is_object() && mj.value("format", json()) == "rotpatch-fabrication-model")
+    mj.erase("format");
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(mj, "model", modelPath));
   // A value of another type than the one expected (a number for "class", a list for an object
   // read with value()) makes nlohmann::json throw; that is bad input in the file being read.
   // (Seen with tests/fuzz's fuzz_fabrication; uncaught, it ended `verify` and `export` with

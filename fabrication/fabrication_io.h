@@ -14,7 +14,8 @@ namespace rotpatch::fabrication {
 Status writeFabrication(const std::string& dir, const FabricationModel& model);
 
 /// Reads back what writeFabrication wrote (parts.json and model.json) into a model equal to the
-/// one written (up to the 17 significant digits of the files). Errors name the file.
+/// one written (up to the 17 significant digits of the files). Errors name the file; a file of
+/// a newer major format_version or another format is refused (checkFormat, json_format.h).
 Result<FabricationModel> loadFabrication(const std::string& dir);
 
 /// FABDIR/frame.obj: per class a group; panels as faces (curved ones as 4 x 4 quads), nodes as

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 #include "geometry/input/mesh_check.h"
 #include "geometry/input/mesh_io.h"
 
@@ -52,6 +53,7 @@ Result<std::vector<RunPatch>> readPatches(const std::string& path) {
   } catch (const std::exception& e) {
     return Status::invalidInput(path + ": not valid JSON");
   }
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(j, "patches", path));
   if (!j.is_object() || !j.contains("patches") || !j["patches"].is_array())
     return Status::invalidInput(path + ": no \"patches\" list");
   std::vector<RunPatch> out;
@@ -234,6 +236,7 @@ Status writeRunDirectory(const std::string& dir, const geometry::PolygonSoup& qu
   namespace fs = std::filesystem;
   ROTPATCH_RETURN_IF_ERROR(writeObj((fs::path(dir) / "quadmesh.obj").string(), quadMesh));
   nlohmann::json j;
+  stampFormat(j, "patches");
   j["patches"] = nlohmann::json::array();
   for (const auto& rp : patches) {
     nlohmann::json p;

@@ -41,7 +41,8 @@ struct FabricationInput {
 /// Reads `RUNDIR/quadmesh.obj` and `RUNDIR/patches.json` when `path` is a directory, or any
 /// polygon mesh file (OBJ, PLY, OFF, STL; groups `row_<p>_<r>` are honoured in OBJ files).
 /// The mesh is repaired and validated (closed meshes are allowed). Errors are kInvalidInput or
-/// kIo with one line "file: problem".
+/// kIo with one line "file: problem" (also a patches.json of a newer major format_version or
+/// another format, geometry/core/json_format.h).
 Result<FabricationInput> readFabricationInput(const std::string& path);
 
 /// Builds the input from a soup whose groups are named `row_<patch>_<row>` / `transition`

@@ -10,6 +10,7 @@
 
 #include "fabrication/congruence.h"
 #include "fabrication/fabrication_io.h"
+#include "geometry/core/json_format.h"
 
 namespace rotpatch::fabrication {
 
@@ -164,18 +165,20 @@ VerificationReport verifyCongruence(const FabricationModel& model) {
 namespace {
 
 /// The clashes and the parts not built that `rotpatch export` recorded in FABDIR/checks.json (if
-/// it was exported), as violations: the first few one by one, then their number.
-void addExportChecks(const std::string& dir, VerificationReport& rep) {
+/// it was exported), as violations: the first few one by one, then their number. An error if
+/// checks.json is of a newer major format_version or another format.
+Status addExportChecks(const std::string& dir, VerificationReport& rep) {
   const std::string path = (std::filesystem::path(dir) / "checks.json").string();
   std::ifstream in(path);
-  if (!in) return;
+  if (!in) return Status::ok();
   nlohmann::json j;
   try {
     in >> j;
   } catch (const std::exception&) {
     rep.violations.push_back({"", "", path + ": not valid JSON"});
-    return;
+    return Status::ok();
   }
+  ROTPATCH_RETURN_IF_ERROR(checkFormat(j, "checks", path));
   constexpr size_t kListed = 20;
   const auto pairs = j.value("pairs", nlohmann::json::array());
   for (size_t k = 0; k < pairs.size() && k < kListed; ++k) {
@@ -196,6 +199,7 @@ void addExportChecks(const std::string& dir, VerificationReport& rep) {
                               "class " + f.value("class", std::string()) +
                                   ": not built by the export (" + f.value("reason", std::string()) +
                                   ")"});
+  return Status::ok();
 }
 
 }  // namespace
@@ -245,7 +249,7 @@ Result<VerificationReport> verifyFabrication(const std::string& dir) {
   } else {
     rep.violations.push_back({"", "", partsPath + ": no \"totals\""});
   }
-  addExportChecks(dir, rep);
+  ROTPATCH_RETURN_IF_ERROR(addExportChecks(dir, rep));
   return rep;
 }
 

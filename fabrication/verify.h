@@ -45,7 +45,7 @@ double checkPlacement(const std::vector<Vec3>& prototype, const std::vector<Vec3
 /// of the class counts), then verifyCongruence on the model read back by loadFabrication.
 /// When the directory was exported, the clashes and the parts not built recorded in checks.json
 /// are violations too. An unreadable or malformed directory is an error (kInvalidInput naming the
-/// file).
+/// file), and so is a parts.json, model.json or checks.json of a newer major format_version.
 Result<VerificationReport> verifyFabrication(const std::string& dir);
 
 }  // namespace rotpatch::fabrication

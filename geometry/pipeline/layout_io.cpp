@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 
 namespace rotpatch::geometry {
 
@@ -15,6 +16,7 @@ nlohmann::json point(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
 std::string layoutJson(const PatchLayout& layout, const Normalization& transform) {
   nlohmann::json j;
+  stampFormat(j, "layout");
   j["eps_s"] = layout.epsS;
   j["n_p"] = layout.patches.size();
   j["converged"] = layout.converged;

@@ -10,10 +10,10 @@
 
 namespace rotpatch::geometry {
 
-/// The layout as the JSON text of layout.json: eps_s, n_p, converged, message, singularities
-/// (face, index, position), patches (id, faces as 0-based indices of the faces of layout.obj,
-/// corners in input units, delta_b, orientation). Faces of layout.obj are written patch by
-/// patch, so patch k's faces are consecutive.
+/// The layout as the JSON text of layout.json: format, format_version, eps_s, n_p, converged,
+/// message, singularities (face, index, position), patches (id, faces as 0-based indices of the
+/// faces of layout.obj, corners in input units, delta_b, orientation). Faces of layout.obj are
+/// written patch by patch, so patch k's faces are consecutive.
 std::string layoutJson(const PatchLayout& layout, const Normalization& transform);
 
 /// Writes DIR/layout.json, DIR/layout.obj (the layout mesh in input units, `g patch_<id>`

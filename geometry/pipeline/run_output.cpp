@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/core/atomic_file.h"
+#include "geometry/core/json_format.h"
 #include "geometry/input/mesh_io.h"
 
 namespace rotpatch::geometry {
@@ -106,12 +107,14 @@ Status writePatchesJson(const std::string& path, const PatchAssembly& as,
     patches.push_back(j);
   }
   nlohmann::ordered_json root;
+  stampFormat(root, "patches");
   root["patches"] = patches;
   return writeJson(path, root);
 }
 
 Status writeReportJson(const std::string& path, const RunStatistics& s, double inputDiagonal) {
   nlohmann::ordered_json j;
+  stampFormat(j, "report");
   j["n_p"] = s.np;
   j["n_f"] = s.nf;
   j["k_f"] = s.kf;

@@ -1,6 +1,7 @@
 #pragma once
 // The files of `rotpatch run` (docs/formats.md), in the input's units, each written atomically:
 // quadmesh.obj, patches.json, patches_tessellated.obj and report.json.
+// patches.json and report.json begin with "format" and "format_version" (core/json_format.h).
 
 #include <string>
 

@@ -38,9 +38,14 @@ TEST(CliConfig, PrintShowsEveryOptionWithItsPaperSectionAndReadsBackAsTheDefault
   EXPECT_NE(toml.out.find("# 3.4, 4: w_c"), std::string::npos);
   EXPECT_NE(toml.out.find("# 3.6, 4.1: delta_s"), std::string::npos);
   EXPECT_NE(toml.out.find("[--eps-s]"), std::string::npos);
-  // Every key of the JSON appears in the TOML, and the TOML reads back as the same values.
+  // The file's own keys (docs/formats.md, "Versions"), not options: not in the TOML.
+  EXPECT_EQ(j["format"], "rotpatch.config");
+  EXPECT_EQ(j["format_version"], "1.0");
+  EXPECT_EQ(toml.out.find("format_version"), std::string::npos);
+  // Every option of the JSON appears in the TOML, and the TOML reads back as the same values.
   int keys = 0;
   for (auto t = j.begin(); t != j.end(); ++t) {
+    if (t.key() == "format" || t.key() == "format_version") continue;
     ASSERT_TRUE(t->is_object()) << t.key();
     std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& o,
                                                                                 const std::string& table) {

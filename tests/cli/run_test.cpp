@@ -84,7 +84,8 @@ TEST(RunCommand, WritesTheDocumentedFilesAndTheReportMatchesTheMesh) {
   nlohmann::json rep = readJson(dir.file("out/report.json"));
   std::set<std::string> keys;
   for (auto it = rep.begin(); it != rep.end(); ++it) keys.insert(it.key());
-  EXPECT_EQ(keys, (std::set<std::string>{"n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
+  EXPECT_EQ(keys, (std::set<std::string>{"format", "format_version",
+                                         "n_p", "n_f", "k_f", "n_t", "r", "E_c", "E_g", "E_n",
                                          "t_seconds", "rms_deviation", "max_deviation",
                                          "max_kink_deg", "largest_gap", "fold_term_used", "rows_aligned",
                                          "folded_patches", "folded_edges", "transition_rounds",
