@@ -14,6 +14,7 @@ target_link_libraries(rotpatch_test_support INTERFACE GTest::gtest GTest::gtest_
 
 add_executable(geometry_tests
   examples/c1_sweep_test.cpp
+  geometry/core/json_format_test.cpp
   geometry/model/bspline_test.cpp
   geometry/model/closest_point_test.cpp
   geometry/model/quad_region_test.cpp
