@@ -27,6 +27,7 @@ install(FILES rotpatch/__init__.py DESTINATION "${ROTPATCH_PYTHON_INSTALL_DIR}/r
 if(ROTPATCH_BUILD_TESTS)
   set(python_tests
     input quick         # bad input and options (0.3 s alone, 2 s in ctest -j2)
+    formats slow        # the eight JSON outputs against docs/schemas/, newer majors refused (5-7 s)
     revolution slow     # cylinder and sphere cap: run, fit, fabricate, verify, export (13-40 s)
     cli_parity slow)    # the canopy against `rotpatch run`, `rotpatch fabricate`; the example (21-58 s)
   while(python_tests)

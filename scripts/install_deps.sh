@@ -14,7 +14,7 @@ packages=(
   libnest2d-dev libpolyclipping-dev libnlopt-cxx-dev
   libcairo2-dev libtoml11-dev libtinygltf-dev
   python3 python3-ezdxf
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-jsonschema
 )
 # The HTML report inlines three.js from the npm registry at build time (needs node and npm) and
 # is tested in headless Chromium. node/npm count as present when the commands exist (they may
