@@ -12,16 +12,23 @@
 
 namespace rotpatch {
 
-/// The major and minor version this build writes of every format (report, layout, patches,
-/// config, parts, model, schedule, checks).
-inline constexpr int kFormatMajor = 1;
-inline constexpr int kFormatMinor = 0;
+/// The version this build writes of a format, each format on its own: bump `minor` in the
+/// table of json_format.cpp when a key is added, `major` (and minor 0) when one is removed or
+/// changed.
+struct FormatVersion {
+  int major = 1;
+  int minor = 0;
+};
+
+/// The version of format `name` (report, layout, patches, config, parts, model, schedule,
+/// checks); throws std::logic_error for another name.
+FormatVersion formatVersionOf(std::string_view name);
 
 /// "rotpatch.<name>", e.g. formatName("parts") == "rotpatch.parts".
 std::string formatName(std::string_view name);
 
-/// "MAJOR.MINOR" of what this build writes, "1.0".
-std::string formatVersion();
+/// "MAJOR.MINOR" of what this build writes of format `name`, e.g. "1.0".
+std::string formatVersion(std::string_view name);
 
 /// The check of the two keys as read from FILE (`file` names it in messages); a key absent is
 /// std::nullopt, a key that is not a string is given as `notString`. Errors (invalidInput, one
@@ -36,7 +43,7 @@ Status checkFormatKeys(const std::optional<std::string>& format,
 template <class Json>
 void stampFormat(Json& j, std::string_view name) {
   j["format"] = formatName(name);
-  j["format_version"] = formatVersion();
+  j["format_version"] = formatVersion(name);
 }
 
 /// checkFormatKeys on a parsed document j (anything but an object passes: the reader's own

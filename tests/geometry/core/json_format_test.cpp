@@ -16,7 +16,13 @@ TEST(JsonFormat, StampLeadsAnOrderedFileWithNameAndVersion) {
   stampFormat(j, "report");
   j["n_p"] = 3;
   EXPECT_EQ(j.dump(), R"({"format":"rotpatch.report","format_version":"1.0","n_p":3})");
-  EXPECT_EQ(formatVersion(), std::to_string(kFormatMajor) + "." + std::to_string(kFormatMinor));
+  for (const char* name :
+       {"report", "layout", "patches", "config", "parts", "model", "schedule", "checks"}) {
+    const FormatVersion v = formatVersionOf(name);
+    EXPECT_EQ(formatVersion(name), std::to_string(v.major) + "." + std::to_string(v.minor));
+    EXPECT_EQ(v.major, 1) << name;
+  }
+  EXPECT_THROW(formatVersionOf("sweep"), std::logic_error);
 }
 
 TEST(JsonFormat, SameMajorAnyMinorAndFilesWithoutTheKeysAreRead) {
