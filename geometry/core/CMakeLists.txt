@@ -1,6 +1,6 @@
 # Status/Result, progress, atomic files, the mesh type: the vocabulary of every module.
 rotpatch_geometry_stage(core
-  SOURCES atomic_file.cpp sampling.cpp
+  SOURCES abort_cleanup.cpp atomic_file.cpp sampling.cpp
   PUBLIC Eigen3::Eigen OpenMeshCore)
 
 # geometry/core/version.h, generated: rotpatch::kVersion from project(rotpatch VERSION ...).

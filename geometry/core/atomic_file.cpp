@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "geometry/core/abort_cleanup.h"
+
 namespace rotpatch {
 
 Status writeFileAtomically(const std::string& path, const std::function<bool(std::ostream&)>& write,
@@ -14,6 +16,7 @@ Status writeFileAtomically(const std::string& path, const std::function<bool(std
   static std::atomic<int> counter{0};
   const std::string tmp =
       path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  const AbortCleanup cleanup(tmp);  // removed if the process is aborted while writing it
   bool ok = false;
   std::string why = "cannot be written";
   try {
