@@ -1,5 +1,7 @@
 #include "cli/cli_common.h"
 
+#include <csignal>
+
 #include <algorithm>
 #include <cctype>
 #include <iostream>
@@ -144,6 +146,14 @@ void flushWarnings() {
   std::cerr << std::flush;
 }
 
+namespace {
+volatile std::sig_atomic_t gInterruptSignal = 0;
+}  // namespace
+
+void recordInterruptSignal(int signal) noexcept { gInterruptSignal = signal; }
+
+int interruptExitCode() { return gInterruptSignal == SIGTERM ? kExitTerminated : kExitInterrupted; }
+
 int reportFailure(const Status& status) {
   flushWarnings();
   std::cerr << "rotpatch: " << withoutStagingPaths(status.message()) << std::endl;
@@ -154,7 +164,7 @@ int reportFailure(const Status& status) {
     case ErrorCode::kIo:
       return kExitBadInput;
     case ErrorCode::kInterrupted:
-      return kExitInterrupted;
+      return interruptExitCode();  // 130 after SIGINT (or none), 143 after SIGTERM
     default:
       return kExitFailure;
   }

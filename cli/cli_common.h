@@ -11,8 +11,22 @@ namespace rotpatch::cli {
 
 /// Exit codes, the same for every command (docs/user_guide.md, "Command-line conventions"):
 /// 0 done; 1 done but short of a stated target (eps_s, a tolerance, a verification), or the
-/// method itself failed (a solver, a STEP shape); 2 bad input or options; 130 interrupted.
-enum ExitCode { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitInterrupted = 130 };
+/// method itself failed (a solver, a STEP shape); 2 bad input or options; 130 interrupted
+/// (SIGINT, Ctrl-C); 143 terminated (SIGTERM).
+enum ExitCode {
+  kExitOk = 0,
+  kExitFailure = 1,
+  kExitBadInput = 2,
+  kExitInterrupted = 130,
+  kExitTerminated = 143
+};
+
+/// The exit code of an interrupted command: 143 (128 + 15) once SIGTERM arrived, 130 otherwise.
+int interruptExitCode();
+
+/// Records the first signal (SIGINT or SIGTERM) for interruptExitCode; async-signal-safe (called
+/// by the handler of cli/progress_reporter.h).
+void recordInterruptSignal(int signal) noexcept;
 
 /// Prints "rotpatch: <message>" on stderr (pending warnings first, staging paths removed) and
 /// returns the exit code for the status.

@@ -4,6 +4,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress_reporter.h"
 #include "examples/generators/showcase.h"
 #include "examples/generators/surfaces.h"
 #include "geometry/input/mesh_io.h"
@@ -35,9 +36,14 @@ void registerExample(CLI::App& app) {
       ->check(CLI::Range(8, 5000000));
   cmd->add_option("--seed", opts->seed, "Seed of the irregular triangulation");
   cmd->callback([opts] {
+    installInterruptHandler();
     geometry::PolygonSoup soup;
     if (!examples::makeShowcase(opts->name, opts->triangles, opts->seed, soup))
       examples::makeExample(opts->name, opts->triangles, opts->seed, soup);
+    if (interruptRequested()) {  // SIGINT or SIGTERM: nothing written
+      exitCode() = reportFailure(Status::interrupted("example: interrupted"));
+      return;
+    }
     Status st = writeObj(opts->out, soup, "rotpatch example " + opts->name);
     if (!st) {
       exitCode() = reportFailure(st);

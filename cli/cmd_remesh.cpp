@@ -8,6 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress_reporter.h"
 #include "geometry/input/cad/load_surface.h"
 #include "geometry/input/mesh_io.h"
 #include "geometry/input/remesh.h"
@@ -42,6 +43,7 @@ void registerRemesh(CLI::App& app) {
                 "Keep the largest connected component instead of rejecting several");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout instead of text");
   cmd->callback([opts] {
+    installInterruptHandler();
     const std::string& file = opts->mesh;
     if (!std::isfinite(opts->edgeLength) || opts->edgeLength < 0) {
       exitCode() = reportFailure(
@@ -71,6 +73,10 @@ void registerRemesh(CLI::App& app) {
       return;
     }
     tf.denormalize(mesh);
+    if (interruptRequested()) {  // SIGINT or SIGTERM: nothing written
+      exitCode() = reportFailure(Status::interrupted("remesh: interrupted"));
+      return;
+    }
     if (Status s =
             geometry::writeObj(opts->out, geometry::toSoup(mesh), "rotpatch remesh of " + file);
         !s.isOk()) {

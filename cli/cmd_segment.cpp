@@ -9,6 +9,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress_reporter.h"
 #include "geometry/input/cad/load_surface.h"
 #include "geometry/input/remesh.h"
 #include "geometry/pipeline/layout_io.h"
@@ -52,6 +53,7 @@ void registerSegment(CLI::App& app) {
   cmd->add_flag("--largest-component", opts->largest,
                 "Keep the largest connected component instead of rejecting several");
   cmd->callback([opts] {
+    installInterruptHandler();
     const auto t0 = std::chrono::steady_clock::now();
     const std::string& file = opts->mesh;
     if (!(opts->epsS > 0) || !std::isfinite(opts->epsS)) {
@@ -88,6 +90,10 @@ void registerSegment(CLI::App& app) {
     if (!layout) {
       exitCode() =
           reportFailure(Status(layout.status().code(), file + ": " + layout.status().message()));
+      return;
+    }
+    if (interruptRequested()) {  // SIGINT or SIGTERM: nothing written
+      exitCode() = reportFailure(Status::interrupted("segment: interrupted"));
       return;
     }
     st = writeLayoutFiles(opts->out, *layout, in->transform);

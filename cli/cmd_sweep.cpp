@@ -293,7 +293,8 @@ int sweepCommand(const SweepOpts& o) {
   }
 
   // The runs, at most `jobs` at a time, each in its own process group so that Ctrl-C reaches
-  // the sweep only, which passes one SIGINT on to every running run.
+  // the sweep only, which passes the signal (SIGINT or SIGTERM) on to every running run; a second
+  // signal reaches them too (registerChildProcess), so that they end with the sweep.
   installInterruptHandler();
   const std::string self = selfExecutable();
   std::map<pid_t, std::string> running;
@@ -302,7 +303,7 @@ int sweepCommand(const SweepOpts& o) {
   bool forwarded = false;
   while (next < points.size() || !running.empty()) {
     if (interruptRequested() && !forwarded) {
-      for (const auto& r : running) ::kill(r.first, SIGINT);
+      for (const auto& r : running) ::kill(r.first, interruptSignal());
       forwarded = true;
     }
     while (!interruptRequested() && next < points.size() && static_cast<int>(running.size()) < jobs) {
@@ -330,12 +331,14 @@ int sweepCommand(const SweepOpts& o) {
         continue;
       }
       running[pid] = id;
+      registerChildProcess(pid);
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
     if (pid > 0 && running.count(pid)) {
       const std::string id = running[pid];
       running.erase(pid);
+      unregisterChildProcess(pid);
       exitCodes[id] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       ++done;
       if (!globalOptions().quiet)

@@ -111,7 +111,7 @@ void arrangeCommand(CLI::App* cmd, const RunConfig& defaults) {
       "Global flags, anywhere on the line: -q,--quiet (no progress or warnings), -v,--verbose "
       "(every warning), --threads N (0: all cores), --version.\nExit codes: 0 done; 1 done but "
       "short of a stated target (eps_s, a tolerance, a verification); 2 bad input or options; "
-      "130 interrupted.");
+      "130 interrupted (SIGINT, Ctrl-C); 143 terminated (SIGTERM).");
 }
 
 }  // namespace

@@ -3,28 +3,49 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_common.h"
+#include "geometry/core/abort_cleanup.h"
+
 namespace rotpatch::cli {
 
 namespace {
 
-volatile std::sig_atomic_t gInterrupted = 0;
+// The first SIGINT or SIGTERM (its number; 0 before).
+volatile std::sig_atomic_t gSignal = 0;
+// Child processes to pass a second signal on to (registerChildProcess); 0 for a free slot.
+constexpr int kChildSlots = 256;
+std::atomic<pid_t> gChildren[kChildSlots];
 
-extern "C" void onInterrupt(int) {
-  if (gInterrupted) {
-    std::signal(SIGINT, SIG_DFL);
-    std::raise(SIGINT);
+extern "C" void onInterrupt(int sig) {
+  const int savedErrno = errno;
+  if (gSignal) {
+    // Second signal: abort at once. The registered staging paths are removed and the registered
+    // children get the signal too (async-signal-safe calls only), then the default action.
+    for (auto& c : gChildren)
+      if (const pid_t pid = c.load(); pid > 0) ::kill(pid, sig);
+    removeAbortCleanupPaths();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    errno = savedErrno;
     return;
   }
-  gInterrupted = 1;
-  static const char msg[] =
+  gSignal = sig;
+  recordInterruptSignal(sig);
+  static const char intMsg[] =
       "\nrotpatch: interrupted; stopping after the current step (Ctrl-C again to abort at once)\n";
-  ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  static const char termMsg[] =
+      "\nrotpatch: terminated; stopping after the current step (a second SIGTERM aborts at once)\n";
+  const char* msg = sig == SIGTERM ? termMsg : intMsg;
+  const size_t len = sig == SIGTERM ? sizeof termMsg - 1 : sizeof intMsg - 1;
+  ssize_t ignored = ::write(STDERR_FILENO, msg, len);
   (void)ignored;
+  errno = savedErrno;
 }
 
 std::string seconds(double s) {
@@ -43,12 +64,31 @@ void installInterruptHandler() {
     struct sigaction sa = {};
     sa.sa_handler = onInterrupt;
     sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);
+    sigaddset(&sa.sa_mask, SIGTERM);
     sa.sa_flags = SA_RESTART;
     sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
   });
 }
 
-bool interruptRequested() { return gInterrupted != 0; }
+bool interruptRequested() { return gSignal != 0; }
+
+int interruptSignal() { return gSignal; }
+
+void registerChildProcess(pid_t pid) {
+  for (auto& c : gChildren) {
+    pid_t expected = 0;
+    if (c.compare_exchange_strong(expected, pid)) return;
+  }
+}
+
+void unregisterChildProcess(pid_t pid) {
+  for (auto& c : gChildren) {
+    pid_t expected = pid;
+    if (c.compare_exchange_strong(expected, 0)) return;
+  }
+}
 
 StderrProgress::StderrProgress(bool quiet) : StderrProgress(quiet, ::isatty(STDERR_FILENO) == 1) {}
 

@@ -1,7 +1,10 @@
 #pragma once
 // Progress on stderr and Ctrl-C: a bar redrawn in place when stderr is a terminal, plain lines
-// otherwise (logs, CI), nothing with --quiet; SIGINT sets the cancel flag so that the running
-// stage returns Status::interrupted and the command exits 130 without writing.
+// otherwise (logs, CI), nothing with --quiet; SIGINT or SIGTERM sets the cancel flag so that the
+// running stage returns Status::interrupted and the command exits 130 (SIGINT) or 143 (SIGTERM)
+// without writing.
+
+#include <sys/types.h>
 
 #include <chrono>
 #include <mutex>
@@ -12,7 +15,7 @@
 namespace rotpatch::cli {
 
 /// The Progress of the CLI: the stage, its progress and the elapsed time on stderr; cancelled
-/// once SIGINT arrived (see installInterruptHandler).
+/// once SIGINT or SIGTERM arrived (see installInterruptHandler).
 class StderrProgress : public Progress {
  public:
   /// `quiet`: report nothing (cancellation still works). `terminal`: draw a bar in place
@@ -38,11 +41,24 @@ class StderrProgress : public Progress {
   bool lineOpen_ = false;
 };
 
-/// Installs the SIGINT handler (once): the first Ctrl-C sets the cancel flag seen by every
-/// StderrProgress, a second one ends the process at once (the default action).
+/// Installs the handler of SIGINT and SIGTERM (once; every command that writes calls it). The
+/// first signal sets the cancel flag seen by every StderrProgress (and interruptRequested); the
+/// command stops at its next check and exits interruptExitCode() (cli_common.h: 130, or 143 after
+/// SIGTERM) with its outputs as they were.
+/// A second signal aborts at once: the paths registered with registerAbortCleanup
+/// (geometry/core/abort_cleanup.h: staging directories, temporary files) are removed, the
+/// registered child processes get the same signal, and the signal's default action ends the
+/// process (the shell sees 130 or 143). Only async-signal-safe calls are made in the handler.
 void installInterruptHandler();
 
-/// True once SIGINT arrived.
+/// True once SIGINT or SIGTERM arrived.
 bool interruptRequested();
+
+/// The first signal that arrived (SIGINT or SIGTERM), 0 before.
+int interruptSignal();
+
+/// A child process that a second signal is passed on to (sweep's runs), until unregistered.
+void registerChildProcess(pid_t pid);
+void unregisterChildProcess(pid_t pid);
 
 }  // namespace rotpatch::cli

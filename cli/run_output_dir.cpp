@@ -26,7 +26,8 @@ std::string freshSibling(const std::string& dir, const std::string& tag) {
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(std::string dir) : dir_(withoutTrailingSlash(std::move(dir))) {}
+StagedDirectory::StagedDirectory(std::string dir, std::vector<std::string> markers)
+    : dir_(withoutTrailingSlash(std::move(dir))), markers_(std::move(markers)) {}
 
 StagedDirectory::~StagedDirectory() {
   if (!committed_ && !staging_.empty()) {
@@ -41,12 +42,15 @@ Status StagedDirectory::open() {
   if (fs::exists(dir_, ec)) {
     if (!fs::is_directory(dir_, ec)) return Status::invalidInput(dir_ + ": exists and is not a directory");
     const bool empty = fs::is_empty(dir_, ec);
-    const bool previousRun = fs::exists(fs::path(dir_) / "config.json", ec) ||
-                             fs::exists(fs::path(dir_) / "report.json", ec);
+    bool previousRun = false;
+    std::string names;
+    for (const auto& m : markers_) {
+      previousRun = previousRun || fs::exists(fs::path(dir_) / m, ec);
+      names += (names.empty() ? "" : m == markers_.back() ? " or " : ", ") + m;
+    }
     if (!empty && !previousRun)
-      return Status::invalidInput(dir_ +
-                                  ": exists and is not a rotpatch output directory (no config.json or "
-                                  "report.json); choose another --out");
+      return Status::invalidInput(dir_ + ": exists and is not a rotpatch output directory (no " +
+                                  names + "); choose another --out");
   }
   const fs::path parent = fs::path(dir_).parent_path();
   if (!parent.empty()) {
@@ -59,6 +63,7 @@ Status StagedDirectory::open() {
     staging_.clear();
     return Status::io(dir_ + ": cannot create a directory beside it");
   }
+  cleanup_.reset(staging_);
   return Status::ok();
 }
 
@@ -77,6 +82,7 @@ Status StagedDirectory::commit() {
     return Status::io(dir_ + ": cannot move the new output into place (" + ec.message() + ")");
   }
   committed_ = true;
+  cleanup_.reset();
   if (!old.empty()) fs::remove_all(old, ec);
   return Status::ok();
 }

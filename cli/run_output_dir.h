@@ -3,8 +3,12 @@
 // directory beside it (DIR.tmp-<pid>-<n>), which replaces DIR by renames only when every file
 // is written. A run that fails or is interrupted removes its staging directory; DIR is then as
 // it was. A previous run's DIR is replaced; a directory that holds anything else is refused.
+// The staging directory is registered for removal on an abort (geometry/core/abort_cleanup.h).
 
 #include <string>
+#include <vector>
+
+#include "geometry/core/abort_cleanup.h"
 
 #include "geometry/core/status.h"
 
@@ -14,13 +18,15 @@ namespace rotpatch::cli {
 /// destructor unless committed).
 class StagedDirectory {
  public:
-  explicit StagedDirectory(std::string dir);
+  /// `markers`: the files of which one marks `dir` as a previous output that may be replaced.
+  explicit StagedDirectory(std::string dir,
+                           std::vector<std::string> markers = {"config.json", "report.json"});
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
 
-  /// Checks that `dir` is absent, empty or a previous rotpatch output (it has a config.json or
-  /// report.json), then creates the staging directory. Errors name `dir`.
+  /// Checks that `dir` is absent, empty or a previous rotpatch output (it has one of the
+  /// markers), then creates the staging directory. Errors name `dir`.
   Status open();
   /// The staging directory (valid after open).
   const std::string& path() const { return staging_; }
@@ -30,7 +36,9 @@ class StagedDirectory {
 
  private:
   std::string dir_;
+  std::vector<std::string> markers_;
   std::string staging_;
+  AbortCleanup cleanup_;
   bool committed_ = false;
 };
 
