@@ -4,6 +4,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/export_options.h"
+#include "cli/progress_reporter.h"
 
 namespace rotpatch::cli {
 
@@ -22,11 +23,16 @@ void registerExport(CLI::App& app) {
   cmd->add_option("fabdir", o->dir, "FABDIR written by `rotpatch fabricate`")->required();
   addExportFlags(cmd, o->flags);
   cmd->callback([o] {
+    StderrProgress silent(true);  // the cancel flag only: export prints its summary alone
+    installInterruptHandler();
     auto options = exportOptionsFromFlags(o->flags);
     if (!options) {
       exitCode() = reportFailure(options.status());
       return;
     }
+    // Interrupted (SIGINT, SIGTERM): the export stops between its stages and FABDIR stays as it
+    // was (the staging directory FABDIR/.export-<pid> is removed).
+    options.value().progress = &silent;
     auto report = exporters::exportFabricationDirectory(o->dir, options.value());
     if (!report) {
       exitCode() = reportFailure(report.status());

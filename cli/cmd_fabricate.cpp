@@ -1,10 +1,13 @@
 // rotpatch fabricate RUNDIR|MESH --out FABDIR: parts, congruence classes, space frames and panel
-// surfaces in millimetres (issue 5).
+// surfaces in millimetres (issue 5). FABDIR is written as a whole (cli/run_output_dir.h): a
+// failed or interrupted fabrication (SIGINT, SIGTERM) leaves it as it was.
 
 #include <iostream>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress_reporter.h"
+#include "cli/run_output_dir.h"
 #include "fabrication/fabricate.h"
 #include "fabrication/fabrication_io.h"
 
@@ -29,7 +32,8 @@ void registerFabricate(CLI::App& app) {
       "fabricate",
       "Build panels, nodes and beams in mm from a `rotpatch run` directory or any polygon quad "
       "mesh, group them into congruence classes proven by rigid alignment, and write "
-      "FABDIR/parts.json, schedule.csv, frame.obj and model.json");
+      "FABDIR/parts.json, schedule.csv, frame.obj and model.json. FABDIR is written as a whole "
+      "(a previous FABDIR is replaced): a failed or interrupted fabrication leaves it as it was");
   cmd->add_option("input", o->input, "RUNDIR (quadmesh.obj + patches.json) or a mesh file")
       ->required();
   cmd->add_option("--out", o->out, "Output directory FABDIR")->required();
@@ -53,6 +57,8 @@ void registerFabricate(CLI::App& app) {
                   "Distance of member end cuts from node centres, mm");
   cmd->add_flag("--allow-mirror", o->allowMirror, "Mirror images may share a class");
   cmd->callback([o] {
+    StderrProgress silent(true);  // the cancel flag only: fabricate prints its summary alone
+    installInterruptHandler();
     auto in = fabrication::readFabricationInput(o->input);
     if (!in) {
       exitCode() = reportFailure(in.status());
@@ -72,16 +78,21 @@ void registerFabricate(CLI::App& app) {
                                           : fabrication::PanelType::kBilinear;
     fo.jointWidthMm = o->jointWidth;
     fo.nodeSetbackMm = o->setback;
+    fo.progress = &silent;
+    // A previous FABDIR (of fabricate or export) is replaced; anything else is refused.
+    StagedDirectory staged(o->out, {"model.json", "parts.json"});
+    // Failures name FABDIR, not the staging directory (reportFailure: withoutStagingPaths).
+    auto fail = [](const Status& st) { exitCode() = reportFailure(st); };
+    if (Status opened = staged.open(); !opened) return fail(opened);
     auto model = fabrication::fabricate(*in, fo);
-    if (!model) {
-      exitCode() = reportFailure(model.status());
-      return;
-    }
-    Status st = fabrication::writeFabrication(o->out, *model);
-    if (!st) {
-      exitCode() = reportFailure(st);
-      return;
-    }
+    if (!model) return fail(model.status());
+    if (interruptRequested()) return fail(Status::interrupted("fabricate: interrupted"));
+    Status st = fabrication::writeFabrication(staged.path(), *model);
+    if (!st) return fail(st);
+    // Last chance to stop: nothing has been moved into place yet.
+    if (interruptRequested()) return fail(Status::interrupted("fabricate: interrupted"));
+    st = staged.commit();
+    if (!st) return fail(st);
     if (!globalOptions().quiet) {
       using fabrication::PartKind;
       for (PartKind k : {PartKind::kPanel, PartKind::kNode, PartKind::kBeam, PartKind::kWeb}) {

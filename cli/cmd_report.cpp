@@ -5,6 +5,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/progress_reporter.h"
 #include "exporters/html_report.h"
 
 namespace rotpatch::cli {
@@ -25,7 +26,10 @@ void registerReport(CLI::App& app) {
   cmd->add_option("--view-width", opts->width, "Width of the 3D view, pixels")->check(CLI::Range(200, 4000));
   cmd->add_option("--view-height", opts->height, "Height of the 3D view, pixels")->check(CLI::Range(200, 4000));
   cmd->callback([opts] {
+    StderrProgress silent(true);  // the cancel flag only
+    installInterruptHandler();
     exporters::HtmlReportOptions o;
+    o.progress = &silent;
     o.viewWidth = opts->width;
     o.viewHeight = opts->height;
     Status st = exporters::writeHtmlReport(opts->dir, o);

@@ -111,7 +111,13 @@ Status fabricateStage(const std::string& tmp, const RunConfig& cfg, StderrProgre
   const auto t0 = std::chrono::steady_clock::now();
   progress.report("fabrication", 0.0);
   const std::string fab = tmp + "/fab";
-  auto report = exporters::fabricateAndExport(tmp, fab, cfg.fabrication, cfg.exportOptions);
+  // The stages of fabricate and export stop when interrupted (the "fabrication" line only).
+  StderrProgress silent(true);
+  fabrication::FabricationOptions fo = cfg.fabrication;
+  exporters::ExportOptions eo = cfg.exportOptions;
+  fo.progress = &silent;
+  eo.progress = &silent;
+  auto report = exporters::fabricateAndExport(tmp, fab, fo, eo);
   if (!report) return report.status();
   exported = report.value();
   if (cfg.pictures && cfg.exportOptions.dxf && std::filesystem::exists(fab + "/sheets")) {

@@ -13,6 +13,7 @@
 #include "exporters/class_colours.h"
 #include "exporters/step_parts.h"
 #include "fabrication/fabrication_io.h"
+#include "geometry/core/abort_cleanup.h"
 #include "geometry/core/atomic_file.h"
 
 namespace rotpatch::exporters {
@@ -43,7 +44,8 @@ std::string fileName(const std::string& id) {
   return s;
 }
 
-/// A staging directory inside fabDir, removed unless committed.
+/// A staging directory inside fabDir, removed unless committed (also on an abort by a second
+/// signal: registered with AbortCleanup).
 class Staging {
  public:
   explicit Staging(const std::string& fabDir) : fabDir_(fabDir) {
@@ -56,6 +58,7 @@ class Staging {
   Status create() {
     std::error_code ec;
     fs::remove_all(dir_, ec);
+    cleanup_.reset(dir_);
     return makeDirectories(dir_);
   }
   std::string path(const std::string& rel) const { return (fs::path(dir_) / rel).string(); }
@@ -91,6 +94,7 @@ class Staging {
 
  private:
   std::string fabDir_, dir_;
+  AbortCleanup cleanup_;
 };
 
 }  // namespace
@@ -257,6 +261,8 @@ std::vector<EdgeGap> edgeGaps(const fabrication::FabricationModel& model) {
 Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
                                   const ExportOptions& options, Staging& staging) {
   ExportReport report;
+  const Progress* progress = options.progress;
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   ROTPATCH_RETURN_IF_ERROR(staging.create());
   const auto colours = classColours(model);
 
@@ -275,9 +281,11 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     auto tree = columnAssemblyTree(model, parts.value(), options.stepColumns, &report.stepColumns);
     if (!tree) return tree.status();
     std::vector<StepFailure> failed;
+    StepOptions stepOptions = options.stepOptions;
+    stepOptions.progress = progress;
     ROTPATCH_RETURN_IF_ERROR(writeStepFiles(parts->prototypes, paths, staging.path("assembly.step"),
-                                            "rotpatch structure", tree.value(),
-                                            options.stepOptions, &failed));
+                                            "rotpatch structure", tree.value(), stepOptions,
+                                            &failed));
     for (const StepFailure& f : failed) {
       failedPrototypes.push_back(f.prototype);
       const std::string rel = "step/" + fileName(parts->prototypes[f.prototype].name) + ".step";
@@ -300,11 +308,13 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     report.stepSeconds = since(t0);
   }
 
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   report.checks.edgeGaps = edgeGaps(model);
   if (options.clashes)
     checkClashes(model, parts.value(), options.stepOptions, failedPrototypes, options.clash,
                  report.checks);
 
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   CuttingPlan plan;
   bool havePlan = false;
   if (options.dxf) {
@@ -315,6 +325,7 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     havePlan = true;
     ROTPATCH_RETURN_IF_ERROR(makeDirectories(staging.path("sheets")));
     for (int s = 0; s < plan.nesting.numSheets; ++s) {
+      ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
       const std::string rel = "sheets/panels_" + std::to_string(s + 1) + ".dxf";
       ROTPATCH_RETURN_IF_ERROR(
           panelSheetDxf(model, plan, s, options.sheets).write(staging.path(rel)));
@@ -328,6 +339,7 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     report.dxfSeconds = since(t0);
   }
 
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   if (options.view) {
     const auto t0 = std::chrono::steady_clock::now();
     GltfViewOptions v;
@@ -338,6 +350,7 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
     report.viewSeconds = since(t0);
   }
 
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   ScheduleInput in;
   in.model = &model;
   in.plan = havePlan ? &plan : nullptr;
@@ -364,6 +377,8 @@ Result<ExportReport> exportStaged(const fabrication::FabricationModel& model,
   report.files.push_back("frame.obj");
   ROTPATCH_RETURN_IF_ERROR(writeText(staging.path("checks.json"), checksJson(report.checks)));
   report.files.push_back("checks.json");
+  // Last chance to stop: nothing has been moved into fabDir yet.
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "export"));
   ROTPATCH_RETURN_IF_ERROR(staging.commit(report.files));
   return report;
 }
@@ -404,6 +419,7 @@ Result<ExportReport> fabricateAndExport(const std::string& input, const std::str
   if (!in) return in.status();
   auto model = fabrication::fabricate(in.value(), fabricationOptions);
   if (!model) return model.status();
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(exportOptions.progress, "export"));
   ExportOptions o = exportOptions;
   ROTPATCH_RETURN_IF_ERROR(chooseSection(model.value(), o));
   ROTPATCH_RETURN_IF_ERROR(fabrication::writeFabrication(outDir, model.value()));

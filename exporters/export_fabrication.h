@@ -39,6 +39,10 @@ struct ExportOptions {
   bool fitSection = true;
   bool clashes = true;            ///< the clash check (checks.json)
   ClashOptions clash;
+  /// Asked between the stages (STEP per class, clashes, each DXF sheet, the view, the
+  /// schedules) and before the outputs are moved into place: when cancelled the export returns
+  /// Status::interrupted and leaves fabDir as it was. Null: never cancelled.
+  const Progress* progress = nullptr;
 };
 
 /// What was written and the figures of the run.
@@ -84,7 +88,8 @@ Result<ExportReport> exportFabrication(const fabrication::FabricationModel& mode
 Result<ExportReport> exportFabricationDirectory(const std::string& fabDir,
                                                 const ExportOptions& options = {});
 
-/// Fabricate and export in one go (`rotpatch run MESH --out DIR --fabricate`): reads `input`
+/// Fabricate and export in one go (fabricationOptions.progress and exportOptions.progress are
+/// asked between the stages of both) (`rotpatch run MESH --out DIR --fabricate`): reads `input`
 /// (a run directory with quadmesh.obj and patches.json, or a quad mesh file), fabricates it,
 /// writes the fabrication files (parts.json, schedule.csv, frame.obj, model.json) into outDir
 /// and exports into the same directory.

@@ -474,6 +474,7 @@ Result<std::string> buildHtmlReport(const std::string& runDir, const HtmlReportO
   if (!rep) return rep.status();
   auto mesh = viewerData(dir);
   if (!mesh) return mesh.status();
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "report"));
   std::string name = fs::absolute(dir, ec).filename().string();
   if (name.empty() || name == ".") name = runDir;
   json input;
@@ -517,6 +518,7 @@ Result<std::string> buildHtmlReport(const std::string& runDir, const HtmlReportO
 Status writeHtmlReport(const std::string& runDir, const HtmlReportOptions& options) {
   auto html = buildHtmlReport(runDir, options);
   if (!html) return html.status();
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "report"));
   return writeFileAtomically((fs::path(runDir) / "report.html").string(), [&](std::ostream& out) {
     out << html.value();
     return static_cast<bool>(out);

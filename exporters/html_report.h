@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "geometry/core/progress.h"
 #include "geometry/core/status.h"
 
 namespace rotpatch::exporters {
@@ -15,6 +16,9 @@ namespace rotpatch::exporters {
 struct HtmlReportOptions {
   int viewWidth = 960;   ///< CSS pixels
   int viewHeight = 600;
+  /// Asked after the mesh is read and before report.html is written: when cancelled,
+  /// writeHtmlReport returns Status::interrupted and writes nothing. Null: never cancelled.
+  const Progress* progress = nullptr;
 };
 
 /// The page for the run directory `runDir` (the output of `rotpatch run`). Needs report.json

@@ -626,6 +626,7 @@ Status writeBuilt(const std::vector<StepPrototype>& prototypes,
     const bool assemble = !assemblyPath.empty() && !prototypes.empty();
     std::vector<std::string> texts(assemble ? prototypes.size() : 0);
     for (size_t i = 0; i < prototypes.size(); ++i) {
+      ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "export"));
       if (prototypePaths[i].empty() && !assemble) continue;
       const std::string path = prototypePaths[i].empty()
                                    ? assemblyPath + ".prototype." + std::to_string(i)
@@ -738,6 +739,7 @@ Status writeStepFiles(const std::vector<StepPrototype>& prototypes,
     std::vector<std::string> errors;
     const std::vector<TopoDS_Shape> built =
         buildAll(prototypes, options, failures ? &errors : nullptr);
+    ROTPATCH_RETURN_IF_ERROR(checkCancelled(options.progress, "export"));
     bool anyFailed = false;
     for (const std::string& e : errors) anyFailed = anyFailed || !e.empty();
     if (!anyFailed)

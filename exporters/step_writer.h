@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fabrication/structure.h"
+#include "geometry/core/progress.h"
 #include "geometry/core/status.h"
 
 namespace rotpatch::exporters {
@@ -49,6 +50,10 @@ struct StepOptions {
   double stubLengthMm = 0.0;
   /// Check every shape with BRepCheck before writing (an invalid shape is an error).
   bool checkShapes = true;
+  /// Asked before each prototype file is written (and once the shapes are built): when
+  /// cancelled, writeStepFiles returns Status::interrupted (files written so far are left for
+  /// the caller's staging directory to remove). Null: never cancelled.
+  const Progress* progress = nullptr;
 };
 
 /// What a prototype is made of.

@@ -681,6 +681,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
 
   FabricationModel model = emptyModel(options, unit);
   StageClock clock;
+  const Progress* progress = options.progress;
   const QuadTopology topo = buildQuadTopology(input.mesh);
   auto rowsOr = buildRowStructure(topo, input);
   if (!rowsOr) return rowsOr.status();
@@ -688,8 +689,10 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   std::vector<Vec3> V(input.mesh.points.size());
   for (size_t i = 0; i < V.size(); ++i) V[i] = input.mesh.points[i] * mm;
   clock.stage(model, "topology");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   StructureParts sp = buildStructure(topo, V, model);
   clock.stage(model, "structure");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   PanelSurfaceOptions pso;
   pso.type = options.panels;
   pso.jointWidthMm = options.jointWidthMm;
@@ -698,6 +701,7 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   ROTPATCH_RETURN_IF_ERROR(buildPanelSurfaces(topo, input, mm, pso, model));
 
   clock.stage(model, "surfaces");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   PartShapes shapes;
   collectParts(sp, model, shapes);
   for (size_t i = 0; i < model.parts.size(); ++i) {
@@ -707,12 +711,15 @@ Result<FabricationModel> fabricate(const FabricationInput& input,
   }
 
   clock.stage(model, "parts");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   buildRows(topo, rs, input, mm, model, shapes);
 
   clock.stage(model, "rows");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   ROTPATCH_RETURN_IF_ERROR(classifyParts(name, options, shapes, model));
   ROTPATCH_RETURN_IF_ERROR(checkRowClasses(name, model));
   clock.stage(model, "classification");
+  ROTPATCH_RETURN_IF_ERROR(checkCancelled(progress, "fabricate"));
   // Ids: class id and the position in the class.
   for (auto& cc : model.classes)
     for (size_t k = 0; k < cc.members.size(); ++k)

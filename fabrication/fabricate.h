@@ -6,6 +6,7 @@
 
 #include "fabrication/run_input.h"
 #include "fabrication/structure.h"
+#include "geometry/core/progress.h"
 
 namespace rotpatch::fabrication {
 
@@ -34,6 +35,9 @@ struct FabricationOptions {
   /// Transition panels: each face is subdivided n x n for the third-order Laplacian smoothing
   /// (paper Section 4.1, Paneling); even, >= 2.
   int transitionSubdivision = 4;
+  /// Asked between the stages (topology, structure, surfaces, parts, rows, classification):
+  /// when cancelled, fabricate returns Status::interrupted. Null: never cancelled.
+  const Progress* progress = nullptr;
 };
 
 /// Millimetres per unit for "m", "cm", "mm"; 0 for anything else.

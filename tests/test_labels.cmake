@@ -9,7 +9,15 @@ include("${CMAKE_CURRENT_LIST_DIR}/slow_tests.cmake")
 
 set(ROTPATCH_SERIAL_TESTS
   Interrupt.SigintStopsTheRunWithExit130AndNothingIsWritten
-  Interrupt.APreviousRunInTheOutputDirectoryStaysAsItWas)
+  Interrupt.APreviousRunInTheOutputDirectoryStaysAsItWas
+  Interrupt.SigtermStopsTheRunWithExit143AndNothingIsWritten
+  InterruptCommand.FabricateSigintLeavesAPreviousFabdirAsItWas
+  InterruptCommand.FabricateSigtermIntoANewFabdirWritesNothing
+  InterruptCommand.ASecondSignalAbortsAtOnceAndRemovesTheStagingDirectory
+  InterruptCommand.ExportSigintDuringStepLeavesFabdirAsItWas
+  InterruptCommand.ExportSigtermDuringDxfLeavesAPreviousExportAsItWas
+  InterruptCommand.ReportSigtermWritesNoReport
+  Interrupt.ASecondSigtermEndsTheSweepAndItsRuns)
 set(ROTPATCH_THREADED_TESTS
   FaceDirections.DeterministicWithThreads
   CliSegment.SameInputSeedGiveTheSameFilesWhateverTheThreads)
