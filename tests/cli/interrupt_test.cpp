@@ -186,7 +186,12 @@ class InterruptCommand : public ::testing::Test {
       EXPECT_TRUE(waitForText(errFile, "stopping after the current step", pid));
       ::kill(pid, sig);
     }
-    const int code = waitExit(pid);
+    const auto lastSignal = std::chrono::steady_clock::now();
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    endedBySignal_ = WIFSIGNALED(status);
+    secondsToExit_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastSignal).count();
     err = testing::readText(errFile);
     fs::remove(errFile);
     return code;
@@ -203,6 +208,8 @@ class InterruptCommand : public ::testing::Test {
     return fab;
   }
   TempDir dir_;
+  double secondsToExit_ = 0;  ///< from the last signal sent to the end of the process
+  bool endedBySignal_ = false;  ///< ended by the signal's default action (not an exit code)
 };
 
 // The longest stage of fabricate is the fabrication itself (between reading the input and
@@ -235,14 +242,19 @@ TEST_F(InterruptCommand, FabricateSigtermIntoANewFabdirWritesNothing) {
 TEST_F(InterruptCommand, ASecondSignalAbortsAtOnceAndRemovesTheStagingDirectory) {
   writeQuadGrid(dir_.file("grid.obj"), 40);
   std::string err;
-  const auto t0 = std::chrono::steady_clock::now();
-  const int code = interrupt({"fabricate", dir_.file("grid.obj"), "--out", dir_.file("fab"), "--units", "m"},
-                             [&] { return hasEntry(dir_.path(), "fab.tmp-"); }, SIGINT, err, 100, true);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(code, 130) << err;  // 128 + SIGINT: ended by the signal
-  EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
-  EXPECT_EQ(err.find("fabricate: interrupted"), std::string::npos) << "aborted, not stopped: " << err;
-  EXPECT_LT(seconds, 1.0);
+  int code = 0;
+  // The second signal follows the first by the few milliseconds of seeing its line on stderr;
+  // should the fabrication reach its next check in between and stop by itself (a race of the
+  // test, not of the handler), the attempt is repeated, at most three times.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    code = interrupt({"fabricate", dir_.file("grid.obj"), "--out", dir_.file("fab"), "--units", "m"},
+                     [&] { return hasEntry(dir_.path(), "fab.tmp-"); }, SIGINT, err, 100, true);
+    if (endedBySignal_) break;
+  }
+  EXPECT_TRUE(endedBySignal_) << "aborted, not stopped at a check: " << err;
+  EXPECT_EQ(code, 130) << err;  // 128 + SIGINT
+  EXPECT_NE(err.find("interrupted; stopping"), std::string::npos) << err;
+  EXPECT_LT(secondsToExit_, 0.5);  // at once, not at the next check
   EXPECT_EQ(dir_.entries(), (std::vector<std::string>{"grid.obj"}));
 }
 
