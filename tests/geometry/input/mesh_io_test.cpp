@@ -255,32 +255,13 @@ TEST(InputSurface, FuzzQuadWhoseDiagonalDuplicatesATriangleIsRefused) {
       << in.status().message();
 }
 
-// Counts in a header that the file's size cannot hold are refused before anything is allocated
-// for them (a 40-byte file cannot hold 10^12 vertices, nor a face of 3 * 10^9 corners).
-TEST(MeshIo, CountsTheFileCannotHoldAreRefused) {
-  struct Case {
-    std::string name, text, expected;
-  };
-  const std::string plyHead = "ply\nformat ascii 1.0\nelement vertex ";
-  const std::string plyProps =
-      "\nproperty double x\nproperty double y\nproperty double z\nelement face 1\n"
-      "property list uchar int vertex_indices\nend_header\n";
-  const std::string binHead =
-      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-      "property float y\nproperty float z\nelement face 1\n"
-      "property list uint int vertex_indices\nend_header\n";
-  std::string binBody(36, '\0');
-  binBody += std::string("\xff\xff\xff\x7f", 4);  // a list of 2^31 - 1 indices
-  const std::vector<Case> cases = {
-      {"big.off", "OFF\n1000000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-       "OFF header announces 1000000000000 vertices"},
-      {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3000000000 0 1 2\n",
-       "face 1 announces 3000000000 corners"},
-      {"big.ply", plyHead + "1000000000000" + plyProps + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-       "PLY header announces 1000000000000 vertex elements"},
-      {"list.ply", binHead + binBody, "face 1 announces 2147483647 list entries"},
-      {"negative.ply", plyHead + "-3" + plyProps + "3 0 1 2\n", "malformed PLY element line"},
-  };
+// A file named `name` holding `text` that the reader must refuse with a message naming the file
+// and containing `expected`.
+struct RefusedCase {
+  std::string name, text, expected;
+};
+
+void expectRefused(const std::vector<RefusedCase>& cases) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
     TempDir dir;
@@ -293,6 +274,32 @@ TEST(MeshIo, CountsTheFileCannotHoldAreRefused) {
     EXPECT_NE(soup.status().message().find(c.expected), std::string::npos)
         << soup.status().message();
   }
+}
+
+// Counts in a header that the file's size cannot hold are refused before anything is allocated
+// for them (a 40-byte file cannot hold 10^12 vertices, nor a face of 3 * 10^9 corners).
+TEST(MeshIo, CountsTheFileCannotHoldAreRefused) {
+  const std::string plyHead = "ply\nformat ascii 1.0\nelement vertex ";
+  const std::string plyProps =
+      "\nproperty double x\nproperty double y\nproperty double z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string binHead =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uint int vertex_indices\nend_header\n";
+  std::string binBody(36, '\0');
+  binBody += std::string("\xff\xff\xff\x7f", 4);  // a list of 2^31 - 1 indices
+  const std::vector<RefusedCase> cases = {
+      {"big.off", "OFF\n1000000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "OFF header announces 1000000000000 vertices"},
+      {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3000000000 0 1 2\n",
+       "face 1 announces 3000000000 corners"},
+      {"big.ply", plyHead + "1000000000000" + plyProps + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "PLY header announces 1000000000000 vertex elements"},
+      {"list.ply", binHead + binBody, "face 1 announces 2147483647 list entries"},
+      {"negative.ply", plyHead + "-3" + plyProps + "3 0 1 2\n", "malformed PLY element line"},
+  };
+  expectRefused(cases);
 }
 
 // A PLY face index no int holds (5e9 in ASCII) is out of range, not a conversion overflow.
@@ -670,9 +677,6 @@ TEST(MeshIo, ObjPlyAndStlNumbersAreStrtodsBitForBit) {
 
 // Bad numbers, indices and data in the in-place readers get the messages they always got.
 TEST(MeshIo, MalformedObjPlyAndStlAreRefusedNamingTheFileAndTheProblem) {
-  struct Case {
-    std::string name, text, expected;
-  };
   const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
   const std::string plyHead =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
@@ -697,7 +701,7 @@ TEST(MeshIo, MalformedObjPlyAndStlAreRefusedNamingTheFileAndTheProblem) {
   putBinary(stlNan, std::numeric_limits<float>::infinity(), false);
   putBinary(stlNan, 0.f, false);
   stlNan.append(2, '\0');
-  const std::vector<Case> cases = {
+  const std::vector<RefusedCase> cases = {
       {"short.obj", "v 0 0\n", "line 1: malformed vertex"},
       {"minus.obj", "v 0 0 -\n", "line 1: malformed vertex"},
       {"dot.obj", "v 0 .\t0\n", "line 1: malformed vertex"},
@@ -741,18 +745,7 @@ TEST(MeshIo, MalformedObjPlyAndStlAreRefusedNamingTheFileAndTheProblem) {
       {"nosolid.stl", "sold x\n", "not an STL file"},
       {"infbin.stl", stlNan, "non-finite coordinate at vertex 3"},
   };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(c.name);
-    TempDir dir;
-    writeText(dir.file(c.name), c.text);
-    auto soup = readPolygonSoup(dir.file(c.name));
-    ASSERT_FALSE(soup);
-    EXPECT_EQ(soup.status().code(), ErrorCode::kInvalidInput);
-    EXPECT_EQ(soup.status().message().rfind(dir.file(c.name) + ": ", 0), 0u)
-        << soup.status().message();
-    EXPECT_NE(soup.status().message().find(c.expected), std::string::npos)
-        << soup.status().message();
-  }
+  expectRefused(cases);
 }
 
 }  // namespace
