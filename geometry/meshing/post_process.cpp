@@ -246,8 +246,9 @@ std::vector<int> pinSurfaceCorners(const PatchAssembly& as, const std::vector<Pa
 }
 
 // The smoothness test of Step 3 (see PostProcessOptions::deltaS): for an unmerged vertex, how
-// far its distance vector to its neighbours' average moved from its own tessellation's; for a
-// seam vertex, the normal part of that vector beyond what its unmerged neighbours have.
+// far its distance vector to its neighbours' average moved from its own tessellation's (as a
+// whole, or split into its normal and tangential parts: GrowthTest); for a seam vertex, the
+// normal part of that vector beyond what its unmerged neighbours have.
 class SmoothnessTest {
  public:
   SmoothnessTest(const Merged& m, const std::vector<PatchGrid>& grids, double deltaS,

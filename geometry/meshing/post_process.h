@@ -35,6 +35,8 @@ struct PostProcessOptions {
   /// divided by the mean length of the vertex's edges, so that delta_s is dimensionless, and it
   /// is compared with what the vertex has in its own patch tessellation: a fixed vertex (whose
   /// neighbours all lie in its patch) fails when its distance vector moved by more than delta_s
+  /// (growthTest kUmbrella; kNormal measures the move's part along the normal against delta_s
+  /// and its part along the surface against tangentialFactor delta_s)
   /// (a step, a kink or a stretch next to the transition region; curvature that the patch has
   /// by itself does not count, so a strongly curved patch at a coarse resolution is not eaten
   /// by the growth). A merged seam vertex that the merge did not move fails when the part of its
