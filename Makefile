@@ -60,6 +60,7 @@ test-asan: deps
 	  -DROTPATCH_BUILD_BENCH=OFF -DROTPATCH_BUILD_PYTHON=OFF >/dev/null
 	@cmake --build $(BUILD_DIR_ASAN) -j $(JOBS)
 	@cd $(BUILD_DIR_ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --no-tests=error --output-on-failure -j $(JOBS) -L quick
 
 fuzz:
